@@ -1,0 +1,206 @@
+"""The object API: a planar arm that solves one target or plans one path.
+
+:class:`PlanarArm` is a thin layer over :mod:`planarik.batch`: one target is a batch of one, one
+path a batch of one path, so there is one code path for every solve.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from . import _core
+from ._convert import as_float_array, check_shape
+from .angles import to_joint_angles
+from .batch import STATUS_UNREACHABLE, forward_kinematics, plan_batch, solve_batch
+from .errors import ShapeError, UnreachableTargetError
+
+
+class Solution(NamedTuple):
+    """One solved target."""
+
+    link_angles: np.ndarray
+    """(n,) float64: link angles, radians (NaN if unreachable under ``unreachable="nan"``)."""
+    joint_points: np.ndarray
+    """(n + 1, 2) float64: joint points, base first, end effector last."""
+    status: int
+    """0 solved, 1 clamped, 2 unreachable."""
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planned path: the configuration at every path point.
+
+    Attributes
+    ----------
+    lengths : (n,) float64
+    path : (M, 2) float64
+        The end-effector points asked for.
+    link_angles : (M, n) float64
+        Link angles at each point, radians; NaN rows where unreachable.
+    joint_points : (M, n + 1, 2) float64
+        Joint points at each point, base first.
+    manipulability : (M,) float64
+        Manipulability with respect to the link angles (the paper's measure).
+    status : (M,) uint8
+        0 solved, 1 clamped, 2 unreachable.
+    seeding : str
+        ``"initial"`` or ``"previous"``.
+    """
+
+    lengths: np.ndarray
+    path: np.ndarray
+    link_angles: np.ndarray
+    joint_points: np.ndarray
+    manipulability: np.ndarray
+    status: np.ndarray
+    seeding: str
+
+    @property
+    def joint_angles(self) -> np.ndarray:
+        """(M, n) float64: relative joint angles at each point."""
+        return to_joint_angles(self.link_angles)
+
+    @property
+    def end_effector(self) -> np.ndarray:
+        """(M, 2) float64: where the end effector actually is at each point."""
+        return self.joint_points[:, -1, :]
+
+    def __len__(self) -> int:
+        return len(self.path)
+
+
+class PlanarArm:
+    """A chain of n >= 2 revolute links in the plane, base at the origin.
+
+    Parameters
+    ----------
+    lengths : (n,) float64
+        Link lengths, all > 0.
+
+    Examples
+    --------
+    >>> import numpy as np, planarik
+    >>> arm = planarik.PlanarArm([4, 3.5, 3, 2.5, 2])
+    >>> q0 = np.radians([150, 90, 80, 60, 40])
+    >>> sol = arm.solve([3.0, 8.744], q0)
+    >>> bool(np.allclose(sol.joint_points[-1], [3.0, 8.744]))
+    True
+    """
+
+    def __init__(self, lengths: np.ndarray) -> None:
+        lengths = np.array(as_float_array("lengths", lengths), dtype=np.float64)
+        self._reach = _core.reach(lengths)  # validates: shape (n,), n >= 2, finite, > 0
+        lengths.flags.writeable = False
+        self._lengths = lengths
+
+    @property
+    def lengths(self) -> np.ndarray:
+        """(n,) float64, read-only."""
+        return self._lengths
+
+    @property
+    def n(self) -> int:
+        """The number of links."""
+        return len(self._lengths)
+
+    @property
+    def reach(self) -> tuple[float, float]:
+        """``(inner, outer)``: the end effector reaches exactly ``inner <= |p| <= outer``."""
+        return self._reach
+
+    def __repr__(self) -> str:
+        return f"PlanarArm({self._lengths.tolist()})"
+
+    def fk(self, q: np.ndarray) -> np.ndarray:
+        """Joint points ``(..., n + 1, 2)`` of link angles ``q`` ``(..., n)``."""
+        return forward_kinematics(self._lengths, q)
+
+    def end_effector(self, q: np.ndarray) -> np.ndarray:
+        """End-effector position ``(..., 2)`` of link angles ``q`` ``(..., n)``."""
+        return self.fk(q)[..., -1, :]
+
+    def solve(self, target: np.ndarray, seed: np.ndarray, unreachable: str = "raise") -> Solution:
+        """Solve one target from the seed configuration.
+
+        Parameters
+        ----------
+        target : (2,) float64
+            End-effector target.
+        seed : (n,) float64
+            Seed link angles, radians.
+        unreachable : {"raise", "nan", "clamp"}
+            See :func:`planarik.solve_batch`; ``"raise"`` raises
+            :class:`UnreachableTargetError` with the distance and the workspace annulus.
+
+        Returns
+        -------
+        Solution
+        """
+        target = as_float_array("target", target)
+        seed = as_float_array("seed", seed)
+        check_shape("target", target, (2,))
+        check_shape("seed", seed, (self.n,))
+        policy = "nan" if unreachable == "raise" else unreachable
+        q, status = solve_batch(self._lengths, seed, target.reshape(1, 2), unreachable=policy)
+        code = int(status[0])
+        if code == STATUS_UNREACHABLE:
+            if unreachable == "raise":
+                raise self._unreachable(target)
+            points = np.full((self.n + 1, 2), np.nan)
+        else:
+            points = self.fk(q[0])
+        return Solution(q[0], points, code)
+
+    def plan(
+        self,
+        q0: np.ndarray,
+        path: np.ndarray,
+        seeding: str = "initial",
+        unreachable: str = "nan",
+    ) -> Plan:
+        """Plan the end effector along ``path`` from the initial configuration ``q0``.
+
+        Parameters
+        ----------
+        q0 : (n,) float64
+            Initial link angles, radians.
+        path : (M, 2) float64
+            End-effector points, e.g. from :mod:`planarik.paths`.
+        seeding : {"initial", "previous"}
+            See :func:`planarik.plan_batch`.
+        unreachable : {"nan", "clamp", "raise"}
+            See :func:`planarik.solve_batch`.
+
+        Returns
+        -------
+        Plan
+        """
+        q0 = as_float_array("q0", q0)
+        path = as_float_array("path", path)
+        check_shape("q0", q0, (self.n,))
+        if path.ndim != 2 or path.shape[1] != 2:
+            raise ShapeError(f"path: expected shape (M, 2), got {path.shape}")
+        q, m, status = plan_batch(
+            self._lengths, q0, path, seeding=seeding, unreachable=unreachable
+        )
+        q, m, status = q[0], m[0], status[0]
+        points = np.full((len(path), self.n + 1, 2), np.nan)
+        solved = status != STATUS_UNREACHABLE
+        if solved.any():
+            points[solved] = self.fk(q[solved])
+        return Plan(self._lengths, path.copy(), q, points, m, status, seeding)
+
+    def _unreachable(self, target: np.ndarray) -> UnreachableTargetError:
+        inner, outer = self._reach
+        distance = float(np.hypot(target[0], target[1]))
+        return UnreachableTargetError(
+            f"target ({target[0]:.6g}, {target[1]:.6g}) at distance {distance:.6g} from the "
+            f"base is outside the workspace annulus [{inner:.6g}, {outer:.6g}]",
+            distance=distance,
+            inner=inner,
+            outer=outer,
+        )
+

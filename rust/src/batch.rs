@@ -1,0 +1,349 @@
+//! The batch engine: many targets, many paths, many poses, over flat row-major buffers, in
+//! parallel over rows. Inputs are checked before any work; the work shared by rows (the joint
+//! points of a seed used by many targets) is done once.
+
+use crate::chain::{Chain, Vec2};
+use crate::error::{format_index, Error, Result};
+use crate::manipulability::{of_points, Wrt};
+use crate::parallel::{block_rows, for_each_block, Rows};
+use crate::shapes::{plan_inputs, pose_rows, solve_inputs, ArrayRef, PlanInputs};
+use crate::sweep::{link_angles, reach, solve_points, Reach, Status};
+use crate::validate::check_finite;
+
+/// What to do with a target outside the workspace.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unreachable {
+    /// Refuse the whole call, naming the first unreachable target.
+    Raise,
+    /// A row of NaN and status 2.
+    Nan,
+    /// Solve for the nearest workspace point, status 1.
+    Clamp,
+}
+
+impl Unreachable {
+    /// Parses `"raise"`, `"nan"` or `"clamp"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "raise" => Ok(Self::Raise),
+            "nan" => Ok(Self::Nan),
+            "clamp" => Ok(Self::Clamp),
+            other => Err(Error::BadOption {
+                arg: "unreachable",
+                allowed: "'raise', 'nan' or 'clamp'",
+                got: format!("{other:?}"),
+            }),
+        }
+    }
+}
+
+/// Which configuration each path point is solved from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Seeding {
+    /// Every point from the initial configuration (the paper's proposal).
+    Initial,
+    /// Each point from the previous point's solution (the Sheng et al. 2006 baseline).
+    Previous,
+}
+
+impl Seeding {
+    /// Parses `"initial"` or `"previous"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "initial" => Ok(Self::Initial),
+            "previous" => Ok(Self::Previous),
+            other => Err(Error::BadOption {
+                arg: "seeding",
+                allowed: "'initial' or 'previous'",
+                got: format!("{other:?}"),
+            }),
+        }
+    }
+}
+
+/// A row-major input whose rows are either all the same (`shared`, one row stored) or one per
+/// batch row.
+#[derive(Debug, Clone, Copy)]
+pub struct Broadcast<'a> {
+    /// The stored rows, flat.
+    pub data: &'a [f64],
+    /// Entries per row.
+    pub width: usize,
+    /// One row for every batch row.
+    pub shared: bool,
+}
+
+impl<'a> Broadcast<'a> {
+    /// Row `b` of the batch.
+    #[inline]
+    pub fn row(&self, b: usize) -> &'a [f64] {
+        let start = if self.shared { 0 } else { b * self.width };
+        &self.data[start..start + self.width]
+    }
+}
+
+/// Link angles `(B, n)` and statuses `(B,)` of [`solve_batch`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solved {
+    /// Link angles, row-major `(B, n)`; NaN rows for unreachable targets.
+    pub link_angles: Vec<f64>,
+    /// Status codes ([`Status`]) `(B,)`.
+    pub status: Vec<u8>,
+}
+
+/// Link angles `(B, M, n)`, manipulability `(B, M)` and statuses `(B, M)` of [`plan_batch`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Planned {
+    /// `B`, the number of paths.
+    pub batch: usize,
+    /// `M`, the number of points on each path.
+    pub points: usize,
+    /// Link angles, row-major `(B, M, n)`.
+    pub link_angles: Vec<f64>,
+    /// Manipulability with respect to the link angles, `(B, M)`.
+    pub manipulability: Vec<f64>,
+    /// Status codes `(B, M)`.
+    pub status: Vec<u8>,
+}
+
+/// Solves `targets` `(B, 2)` from `seeds` (link angles, `(n,)` shared by all or `(B, n)`).
+pub fn solve_batch(
+    chain: &Chain,
+    seeds: ArrayRef<'_>,
+    targets: ArrayRef<'_>,
+    policy: Unreachable,
+    threads: Option<usize>,
+) -> Result<Solved> {
+    let n = chain.n();
+    let (seeds_rows, batch) = solve_inputs(n, seeds, targets)?;
+    check_finite("seeds", seeds.data, seeds.shape)?;
+    check_finite("targets", targets.data, targets.shape)?;
+    let (seeds, targets) = (seeds_rows, targets.data);
+    if policy == Unreachable::Raise {
+        refuse_unreachable(chain, "targets", targets, |row| vec![row])?;
+    }
+    let clamp = policy == Unreachable::Clamp;
+    let shared_old = seeds.shared.then(|| points_of(chain, seeds.row(0)));
+    let mut out = Solved { link_angles: vec![0.0; batch * n], status: vec![0; batch] };
+    let buffers = (Rows::new(&mut out.link_angles, n), Rows::new(&mut out.status, 1));
+    for_each_block(threads, buffers, block_rows(n + 1), |first, (q, status)| {
+        let mut old = vec![Vec2::zeros(); n + 1];
+        let mut new = vec![Vec2::zeros(); n + 1];
+        for (r, (q_row, code)) in q.data.chunks_exact_mut(n).zip(status.data.iter_mut()).enumerate() {
+            let row = first + r;
+            let seed_points = match &shared_old {
+                Some(points) => points.as_slice(),
+                None => {
+                    chain.joint_points(seeds.row(row), &mut old);
+                    &old
+                }
+            };
+            let target = Vec2::new(targets[2 * row], targets[2 * row + 1]);
+            *code = solve_row(chain, seed_points, target, clamp, &mut new, q_row) as u8;
+        }
+    })?;
+    Ok(out)
+}
+
+/// Plans paths `(M, 2)` or `(B, M, 2)` from initial link angles `q0` `(n,)` or `(B, n)`,
+/// seeding every point as `seeding` says. One path and one `q0` plan `B = 1`.
+pub fn plan_batch(
+    chain: &Chain,
+    q0: ArrayRef<'_>,
+    paths: ArrayRef<'_>,
+    seeding: Seeding,
+    policy: Unreachable,
+    threads: Option<usize>,
+) -> Result<Planned> {
+    let n = chain.n();
+    let layout = plan_inputs(n, q0, paths)?;
+    check_finite("q0", q0.data, q0.shape)?;
+    check_finite("paths", paths.data, paths.shape)?;
+    let PlanInputs { q0, paths, batch, points } = layout;
+    if policy == Unreachable::Raise {
+        let shared = paths.shared;
+        refuse_unreachable(chain, "paths", paths.data, |row| {
+            let (b, m) = (row / points.max(1), row % points.max(1));
+            if shared { vec![m] } else { vec![b, m] }
+        })?;
+    }
+    let clamp = policy == Unreachable::Clamp;
+    let mut out = Planned {
+        batch,
+        points,
+        link_angles: vec![0.0; batch * points * n],
+        manipulability: vec![0.0; batch * points],
+        status: vec![0; batch * points],
+    };
+    if out.status.is_empty() {
+        return Ok(out); // no rows: nothing to split (and chunks of width 0 do not exist)
+    }
+    let kernel = PlanKernel { chain, q0, paths, points, clamp };
+    match seeding {
+        // Every point is independent: parallel over all points of all paths.
+        Seeding::Initial => {
+            let buffers = (
+                Rows::new(&mut out.link_angles, n),
+                Rows::new(&mut out.manipulability, 1),
+                Rows::new(&mut out.status, 1),
+            );
+            for_each_block(threads, buffers, block_rows(n + 1), |first, block| kernel.initial(first, block))?
+        }
+        // Each path is a chain of dependent solves: parallel over paths.
+        Seeding::Previous => {
+            let buffers = (
+                Rows::new(&mut out.link_angles, points * n),
+                Rows::new(&mut out.manipulability, points),
+                Rows::new(&mut out.status, points),
+            );
+            let grain = block_rows(points.max(1) * (n + 1));
+            for_each_block(threads, buffers, grain, |first, block| kernel.previous(first, block))?
+        }
+    }
+    Ok(out)
+}
+
+/// Manipulability of each pose of `q` `(..., n)` (link angles), shape `q.shape[:-1]` flat.
+pub fn manipulability_batch(chain: &Chain, q: ArrayRef<'_>, wrt: Wrt, threads: Option<usize>) -> Result<Vec<f64>> {
+    let n = chain.n();
+    let rows = pose_rows(n, q.shape)?;
+    check_finite("q", q.data, q.shape)?;
+    let q = q.data;
+    let mut out = vec![0.0; rows];
+    for_each_block(threads, Rows::new(&mut out, 1), block_rows(n + 1), |first, m| {
+        let mut points = vec![Vec2::zeros(); n + 1];
+        for (r, value) in m.data.iter_mut().enumerate() {
+            let row = first + r;
+            chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
+            *value = of_points(&points, wrt);
+        }
+    })?;
+    Ok(out)
+}
+
+/// Joint points of each pose of `q` `(..., n)`: shape `(..., n + 1, 2)` flat.
+pub fn forward_kinematics_batch(chain: &Chain, q: ArrayRef<'_>, threads: Option<usize>) -> Result<Vec<f64>> {
+    let n = chain.n();
+    let rows = pose_rows(n, q.shape)?;
+    check_finite("q", q.data, q.shape)?;
+    let q = q.data;
+    let width = 2 * (n + 1);
+    let mut out = vec![0.0; rows * width];
+    for_each_block(threads, Rows::new(&mut out, width), block_rows(n + 1), |first, xy| {
+        let mut points = vec![Vec2::zeros(); n + 1];
+        for (r, row_out) in xy.data.chunks_exact_mut(width).enumerate() {
+            let row = first + r;
+            chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
+            for (pair, p) in row_out.chunks_exact_mut(2).zip(&points) {
+                pair.copy_from_slice(&[p.x, p.y]);
+            }
+        }
+    })?;
+    Ok(out)
+}
+
+/// The joint points of link angles `q`.
+fn points_of(chain: &Chain, q: &[f64]) -> Vec<Vec2> {
+    let mut points = vec![Vec2::zeros(); chain.n() + 1];
+    chain.joint_points(q, &mut points);
+    points
+}
+
+/// Solves one target into `new` and writes its link angles (NaN when unreachable).
+#[inline]
+fn solve_row(chain: &Chain, old: &[Vec2], target: Vec2, clamp: bool, new: &mut [Vec2], q: &mut [f64]) -> Status {
+    let status = solve_points(chain, old, target, clamp, new);
+    if status == Status::Unreachable {
+        q.fill(f64::NAN);
+    } else {
+        link_angles(new, q);
+    }
+    status
+}
+
+/// Fails on the first unreachable point of the flat `(rows, 2)` array `targets`; `index` turns a
+/// row into the multi-index the user sees.
+fn refuse_unreachable(
+    chain: &Chain,
+    arg: &'static str,
+    targets: &[f64],
+    index: impl Fn(usize) -> Vec<usize>,
+) -> Result<()> {
+    let n = chain.n();
+    for (row, xy) in targets.chunks_exact(2).enumerate() {
+        let target = Vec2::new(xy[0], xy[1]);
+        if let Reach::Outside(_) = reach(chain, target, Vec2::zeros()) {
+            return Err(Error::Unreachable {
+                arg,
+                index: format_index(&index(row)),
+                distance: target.x.hypot(target.y),
+                inner: chain.inner(n),
+                outer: chain.outer(n),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The per-block work of [`plan_batch`].
+struct PlanKernel<'a> {
+    chain: &'a Chain,
+    q0: Broadcast<'a>,
+    paths: Broadcast<'a>,
+    points: usize,
+    clamp: bool,
+}
+
+type PlanBlock<'b> = (Rows<'b, f64>, Rows<'b, f64>, Rows<'b, u8>);
+
+impl PlanKernel<'_> {
+    /// Rows are single path points `first..`; the seed's joint points are recomputed only when
+    /// the block moves on to the next path (and never when all paths share `q0`).
+    fn initial(&self, first: usize, (q, m, status): PlanBlock<'_>) {
+        let n = self.chain.n();
+        let mut old = vec![Vec2::zeros(); n + 1];
+        let mut new = vec![Vec2::zeros(); n + 1];
+        let mut seeded_path = None;
+        let rows = q.data.chunks_exact_mut(n).zip(m.data.iter_mut()).zip(status.data.iter_mut());
+        for (r, ((q_row, m_value), code)) in rows.enumerate() {
+            let (b, point) = ((first + r) / self.points, (first + r) % self.points);
+            let seed_key = if self.q0.shared { 0 } else { b };
+            if seeded_path != Some(seed_key) {
+                self.chain.joint_points(self.q0.row(b), &mut old);
+                seeded_path = Some(seed_key);
+            }
+            let xy = &self.paths.row(b)[2 * point..2 * point + 2];
+            let s = solve_row(self.chain, &old, Vec2::new(xy[0], xy[1]), self.clamp, &mut new, q_row);
+            *m_value = if s == Status::Unreachable { f64::NAN } else { of_points(&new, Wrt::Link) };
+            *code = s as u8;
+        }
+    }
+
+    /// Rows are whole paths `first..`; each point is seeded from the last solved one.
+    fn previous(&self, first: usize, (q, m, status): PlanBlock<'_>) {
+        let n = self.chain.n();
+        let mut old = vec![Vec2::zeros(); n + 1];
+        let mut new = vec![Vec2::zeros(); n + 1];
+        let (points, width) = (self.points, self.points * n);
+        let paths = q.data.chunks_exact_mut(width).zip(m.data.chunks_exact_mut(points));
+        for (r, ((q_path, m_path), status_path)) in
+            paths.zip(status.data.chunks_exact_mut(points)).enumerate()
+        {
+            let b = first + r;
+            self.chain.joint_points(self.q0.row(b), &mut old);
+            let path = self.paths.row(b);
+            for point in 0..points {
+                let target = Vec2::new(path[2 * point], path[2 * point + 1]);
+                let q_row = &mut q_path[point * n..(point + 1) * n];
+                let s = solve_row(self.chain, &old, target, self.clamp, &mut new, q_row);
+                status_path[point] = s as u8;
+                if s == Status::Unreachable {
+                    m_path[point] = f64::NAN;
+                } else {
+                    m_path[point] = of_points(&new, Wrt::Link);
+                    old.copy_from_slice(&new);
+                }
+            }
+        }
+    }
+}

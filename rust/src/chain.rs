@@ -1,0 +1,103 @@
+//! The arm: validated link lengths, forward kinematics and the reach annuli of its joints.
+
+use crate::error::{Error, Result};
+use nalgebra::Vector2;
+
+/// A point or vector in the plane.
+pub type Vec2 = Vector2<f64>;
+
+/// A chain of `n >= 2` revolute links in the plane with its base at the origin.
+///
+/// Joint point `p_k` (`p_0` the base, `p_n` the end effector) can lie exactly in the annulus
+/// `inner(k) <= |p| <= outer(k)`, where `outer(k) = l_1 + ... + l_k` and
+/// `inner(k) = max(0, 2 max(l_1..l_k) - outer(k))`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    lengths: Vec<f64>,
+    /// `outer[k] = R_k`, with `outer[0] = 0`.
+    outer: Vec<f64>,
+    /// `inner[k] = r_k`, with `inner[0] = 0`.
+    inner: Vec<f64>,
+}
+
+impl Chain {
+    /// Validates the link lengths (at least two, each finite and `> 0`) and precomputes the annuli.
+    ///
+    /// ```
+    /// let arm = planarik::Chain::new(&[4.0, 3.5, 3.0, 2.5, 2.0]).unwrap();
+    /// assert_eq!(arm.outer(5), 15.0);
+    /// assert_eq!(arm.inner(5), 0.0);
+    /// assert!(planarik::Chain::new(&[1.0]).is_err());
+    /// ```
+    pub fn new(lengths: &[f64]) -> Result<Self> {
+        if lengths.len() < 2 {
+            return Err(Error::TooFewLinks { n: lengths.len() });
+        }
+        for (index, &value) in lengths.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(Error::NonFinite { arg: "lengths", index: format!("[{index}]"), value });
+            }
+            if value <= 0.0 {
+                return Err(Error::NonPositiveLength { index, value });
+            }
+        }
+        let mut outer = vec![0.0; lengths.len() + 1];
+        let mut inner = vec![0.0; lengths.len() + 1];
+        let mut longest = 0.0_f64;
+        for (k, &l) in lengths.iter().enumerate() {
+            outer[k + 1] = outer[k] + l;
+            longest = longest.max(l);
+            inner[k + 1] = (2.0 * longest - outer[k + 1]).max(0.0);
+        }
+        Ok(Self { lengths: lengths.to_vec(), outer, inner })
+    }
+
+    /// The number of links `n`.
+    pub fn n(&self) -> usize {
+        self.lengths.len()
+    }
+
+    /// The link lengths `l_1..l_n`.
+    pub fn lengths(&self) -> &[f64] {
+        &self.lengths
+    }
+
+    /// `l_k` for `k` in `1..=n`.
+    pub fn length(&self, k: usize) -> f64 {
+        self.lengths[k - 1]
+    }
+
+    /// Outer reach radius `R_k` of joint point `p_k`, `k` in `0..=n`.
+    pub fn outer(&self, k: usize) -> f64 {
+        self.outer[k]
+    }
+
+    /// Inner reach radius `r_k` of joint point `p_k`, `k` in `0..=n`.
+    pub fn inner(&self, k: usize) -> f64 {
+        self.inner[k]
+    }
+
+    /// The total reach `R_n`, the scale of every tolerance.
+    pub fn reach(&self) -> f64 {
+        self.outer[self.n()]
+    }
+
+    /// Forward kinematics: writes the `n + 1` joint points of link angles `q` (radians, absolute
+    /// from the x-axis) into `points`, base first.
+    ///
+    /// ```
+    /// let arm = planarik::Chain::new(&[1.0, 2.0]).unwrap();
+    /// let mut p = [planarik::Vec2::zeros(); 3];
+    /// arm.joint_points(&[0.0, std::f64::consts::FRAC_PI_2], &mut p);
+    /// assert!((p[2] - planarik::Vec2::new(1.0, 2.0)).norm() < 1e-15);
+    /// ```
+    pub fn joint_points(&self, q: &[f64], points: &mut [Vec2]) {
+        debug_assert_eq!(q.len(), self.n());
+        debug_assert_eq!(points.len(), self.n() + 1);
+        points[0] = Vec2::zeros();
+        for (i, (&l, &angle)) in self.lengths.iter().zip(q).enumerate() {
+            let (s, c) = angle.sin_cos();
+            points[i + 1] = points[i] + Vec2::new(l * c, l * s);
+        }
+    }
+}

@@ -1,0 +1,82 @@
+//! The one error type of the core. Each variant names the argument and the first bad index, so
+//! the binding can turn it into a Python exception without re-deriving anything.
+
+use thiserror::Error;
+
+/// Why a call was refused. Raised before any work starts; never a panic.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum Error {
+    /// An array has the wrong number of dimensions or the wrong size along one of them.
+    #[error("{arg}: expected shape {expected}, got {got}")]
+    Shape {
+        /// The argument's name, as the user wrote it.
+        arg: &'static str,
+        /// The expected shape, e.g. `(B, 2)`.
+        expected: String,
+        /// The shape that came in, e.g. `(3, 4)`.
+        got: String,
+    },
+    /// An entry is NaN or infinite.
+    #[error("{arg}: entry {index} is {value}; every entry must be finite")]
+    NonFinite {
+        /// The argument's name.
+        arg: &'static str,
+        /// The first bad entry's multi-index, e.g. `[723, 0]`.
+        index: String,
+        /// The bad value, printed.
+        value: f64,
+    },
+    /// A link length is zero or negative.
+    #[error("lengths: entry [{index}] is {value}; every link length must be > 0")]
+    NonPositiveLength {
+        /// The first bad link.
+        index: usize,
+        /// Its length.
+        value: f64,
+    },
+    /// Fewer than two links.
+    #[error("lengths: expected at least 2 links, got {n}")]
+    TooFewLinks {
+        /// The number of links given.
+        n: usize,
+    },
+    /// An option string that is not one of the allowed values, or a bad thread count.
+    #[error("{arg}: expected {allowed}, got {got}")]
+    BadOption {
+        /// The option's name.
+        arg: &'static str,
+        /// The allowed values, printed.
+        allowed: &'static str,
+        /// What came in, printed.
+        got: String,
+    },
+    /// A target outside the workspace under the `raise` policy.
+    #[error(
+        "{arg}: target {index} at distance {distance} from the base is outside the workspace \
+         annulus [{inner}, {outer}]"
+    )]
+    Unreachable {
+        /// The argument holding the target.
+        arg: &'static str,
+        /// Its multi-index, e.g. `[3]` or `[0, 7]`.
+        index: String,
+        /// `|t|`.
+        distance: f64,
+        /// The inner radius `r_n` of the workspace.
+        inner: f64,
+        /// The outer radius `R_n` of the workspace.
+        outer: f64,
+    },
+    /// A worker thread pool could not be built.
+    #[error("threads: could not start a pool: {0}")]
+    ThreadPool(String),
+}
+
+/// Result with the core's error.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Formats a multi-index as `[i, j]`.
+pub(crate) fn format_index(index: &[usize]) -> String {
+    let parts: Vec<String> = index.iter().map(ToString::to_string).collect();
+    format!("[{}]", parts.join(", "))
+}

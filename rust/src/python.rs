@@ -1,0 +1,200 @@
+//! The Python binding `planarik._core`: converts numpy arrays to slices, runs the core with the
+//! GIL released, and turns core errors into planarik's exceptions. No math lives here.
+
+use crate::batch::{self, Seeding, Unreachable};
+use crate::manipulability::Wrt;
+use crate::shapes::{check_lengths_shape, ArrayRef};
+use crate::validate::check_threads;
+use crate::{Chain, Error};
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+type F64Array<'py> = PyReadonlyArrayDyn<'py, f64>;
+type Out<'py, T> = Bound<'py, PyArrayDyn<T>>;
+
+/// The contiguous entries of `array`, or a planarik error naming `arg`.
+fn entries<'a>(py: Python<'_>, arg: &str, array: &'a F64Array<'_>) -> PyResult<&'a [f64]> {
+    array.as_slice().map_err(|_| {
+        exception(py, "InvalidInputError", format!("{arg}: expected a C-contiguous float64 array"))
+    })
+}
+
+/// Borrows `array` as a core array.
+fn borrow<'a>(py: Python<'_>, arg: &str, array: &'a F64Array<'_>) -> PyResult<ArrayRef<'a>> {
+    Ok(ArrayRef::new(entries(py, arg, array)?, array.shape()))
+}
+
+/// The validated arm of `lengths`.
+fn chain_of(py: Python<'_>, lengths: &F64Array<'_>) -> PyResult<Chain> {
+    check_lengths_shape(lengths.shape()).map_err(|e| to_pyerr(py, e))?;
+    Chain::new(entries(py, "lengths", lengths)?).map_err(|e| to_pyerr(py, e))
+}
+
+/// Runs `job` with the GIL released; a core error or a panic becomes a Python exception.
+fn detached<T: Send>(py: Python<'_>, job: impl FnOnce() -> crate::Result<T> + Send) -> PyResult<T> {
+    match py.detach(|| catch_unwind(AssertUnwindSafe(job))) {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(error)) => Err(to_pyerr(py, error)),
+        Err(_) => Err(PyRuntimeError::new_err("planarik internal error: the core panicked (a bug; please report it)")),
+    }
+}
+
+/// An instance of `planarik.errors.<class>` with `message`; plain `ValueError` if that module
+/// cannot be imported (the core used on its own).
+fn exception(py: Python<'_>, class: &str, message: String) -> PyErr {
+    exception_with(py, class, message, |_| Ok(()))
+}
+
+/// As [`exception`], with keyword attributes that `details` puts in a dict.
+fn exception_with(
+    py: Python<'_>,
+    class: &str,
+    message: String,
+    details: impl FnOnce(&Bound<'_, PyDict>) -> PyResult<()>,
+) -> PyErr {
+    let built = py.import("planarik.errors").and_then(|module| module.getattr(class)).and_then(|cls| {
+        let kwargs = PyDict::new(py);
+        details(&kwargs)?;
+        cls.call((message.clone(),), Some(&kwargs))
+    });
+    match built {
+        Ok(instance) => PyErr::from_value(instance),
+        Err(_) => PyValueError::new_err(message),
+    }
+}
+
+/// The planarik exception for a core error.
+fn to_pyerr(py: Python<'_>, error: Error) -> PyErr {
+    let message = error.to_string();
+    let class = match error {
+        Error::Shape { .. } | Error::TooFewLinks { .. } => "ShapeError",
+        Error::NonFinite { .. } | Error::NonPositiveLength { .. } | Error::BadOption { .. } => {
+            "InvalidInputError"
+        }
+        Error::ThreadPool(_) => "PlanarikError",
+        Error::Unreachable { index, distance, inner, outer, .. } => {
+            return exception_with(py, "UnreachableTargetError", message, |kwargs| {
+                kwargs.set_item("index", index)?;
+                kwargs.set_item("distance", distance)?;
+                kwargs.set_item("inner", inner)?;
+                kwargs.set_item("outer", outer)
+            });
+        }
+    };
+    exception(py, class, message)
+}
+
+/// A new numpy array of `shape` owning `data` (no copy).
+fn to_numpy<'py, T: numpy::Element>(py: Python<'py>, shape: &[usize], data: Vec<T>) -> PyResult<Out<'py, T>> {
+    let array = ArrayD::from_shape_vec(IxDyn(shape), data)
+        .map_err(|e| PyRuntimeError::new_err(format!("planarik internal error: {e}")))?;
+    Ok(array.into_pyarray(py))
+}
+
+/// Options that are checked before any work.
+fn threads_of(py: Python<'_>, threads: Option<i64>) -> PyResult<Option<usize>> {
+    check_threads(threads).map_err(|e| to_pyerr(py, e))
+}
+
+#[pyfunction]
+#[pyo3(signature = (lengths, seeds, targets, unreachable = "nan", threads = None))]
+fn solve_batch<'py>(
+    py: Python<'py>,
+    lengths: F64Array<'py>,
+    seeds: F64Array<'py>,
+    targets: F64Array<'py>,
+    unreachable: &str,
+    threads: Option<i64>,
+) -> PyResult<(Out<'py, f64>, Out<'py, u8>)> {
+    let chain = chain_of(py, &lengths)?;
+    let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
+    let threads = threads_of(py, threads)?;
+    let (seeds, targets) = (borrow(py, "seeds", &seeds)?, borrow(py, "targets", &targets)?);
+    let solved = detached(py, || batch::solve_batch(&chain, seeds, targets, policy, threads))?;
+    let rows = solved.status.len();
+    Ok((to_numpy(py, &[rows, chain.n()], solved.link_angles)?, to_numpy(py, &[rows], solved.status)?))
+}
+
+#[pyfunction]
+#[pyo3(signature = (lengths, q0, paths, seeding = "initial", unreachable = "nan", threads = None))]
+fn plan_batch<'py>(
+    py: Python<'py>,
+    lengths: F64Array<'py>,
+    q0: F64Array<'py>,
+    paths: F64Array<'py>,
+    seeding: &str,
+    unreachable: &str,
+    threads: Option<i64>,
+) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
+    let chain = chain_of(py, &lengths)?;
+    let seeding = Seeding::parse(seeding).map_err(|e| to_pyerr(py, e))?;
+    let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
+    let threads = threads_of(py, threads)?;
+    let (q0, paths) = (borrow(py, "q0", &q0)?, borrow(py, "paths", &paths)?);
+    let planned = detached(py, || batch::plan_batch(&chain, q0, paths, seeding, policy, threads))?;
+    let (batch, points) = (planned.batch, planned.points);
+    Ok((
+        to_numpy(py, &[batch, points, chain.n()], planned.link_angles)?,
+        to_numpy(py, &[batch, points], planned.manipulability)?,
+        to_numpy(py, &[batch, points], planned.status)?,
+    ))
+}
+
+#[pyfunction]
+#[pyo3(signature = (lengths, q, wrt = "link", threads = None))]
+fn manipulability<'py>(
+    py: Python<'py>,
+    lengths: F64Array<'py>,
+    q: F64Array<'py>,
+    wrt: &str,
+    threads: Option<i64>,
+) -> PyResult<Out<'py, f64>> {
+    let chain = chain_of(py, &lengths)?;
+    let wrt = Wrt::parse(wrt).map_err(|e| to_pyerr(py, e))?;
+    let threads = threads_of(py, threads)?;
+    let q = borrow(py, "q", &q)?;
+    let values = detached(py, || batch::manipulability_batch(&chain, q, wrt, threads))?;
+    to_numpy(py, &q.shape[..q.shape.len() - 1], values)
+}
+
+#[pyfunction]
+#[pyo3(signature = (lengths, q, threads = None))]
+fn forward_kinematics<'py>(
+    py: Python<'py>,
+    lengths: F64Array<'py>,
+    q: F64Array<'py>,
+    threads: Option<i64>,
+) -> PyResult<Out<'py, f64>> {
+    let chain = chain_of(py, &lengths)?;
+    let threads = threads_of(py, threads)?;
+    let q = borrow(py, "q", &q)?;
+    let points = detached(py, || batch::forward_kinematics_batch(&chain, q, threads))?;
+    let mut shape = q.shape[..q.shape.len() - 1].to_vec();
+    shape.extend([chain.n() + 1, 2]);
+    to_numpy(py, &shape, points)
+}
+
+#[pyfunction]
+fn reach(py: Python<'_>, lengths: F64Array<'_>) -> PyResult<(f64, f64)> {
+    let chain = chain_of(py, &lengths)?;
+    let n = chain.n();
+    Ok((chain.inner(n), chain.outer(n)))
+}
+
+/// The compiled core of planarik; use the `planarik` package instead.
+#[pymodule]
+mod _core {
+    #[pymodule_export]
+    use super::{forward_kinematics, manipulability, plan_batch, reach, solve_batch};
+
+    use pyo3::prelude::*;
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))
+    }
+}

@@ -1,0 +1,124 @@
+//! The geometric sweep for one target (DESIGN.md section 2): walk back from the end effector,
+//! putting each joint on the line toward its old position, keep it inside its reach annulus,
+//! and close the first two links with a circle intersection.
+
+use crate::chain::{Chain, Vec2};
+use crate::geometry::{length, nearer_intersection, unit};
+
+/// A target this close to the workspace (relative to the reach `R_n`) counts as on its boundary:
+/// it is moved onto the boundary and solved, so that an end effector read off a stretched pose
+/// can be solved again.
+pub const REACH_TOLERANCE: f64 = 1e-12;
+
+/// The outcome for one target; the numbers are the public status codes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Status {
+    /// The end effector is on the target.
+    Solved = 0,
+    /// The target was outside the workspace; the nearest workspace point was solved instead.
+    Clamped = 1,
+    /// The target was outside the workspace and nothing was solved.
+    Unreachable = 2,
+}
+
+/// Where a target lies with respect to the workspace annulus `r_n <= |t| <= R_n`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reach {
+    /// Reachable; the point to solve for (the target, or its projection onto the boundary if it
+    /// was within [`REACH_TOLERANCE`] outside).
+    Inside(Vec2),
+    /// Unreachable; the nearest workspace point (toward `toward` when `t = 0`).
+    Outside(Vec2),
+}
+
+/// Classifies `target`; `toward` picks the direction to clamp a target at the origin.
+pub fn reach(chain: &Chain, target: Vec2, toward: Vec2) -> Reach {
+    let n = chain.n();
+    let (inner, outer) = (chain.inner(n), chain.outer(n));
+    let slack = REACH_TOLERANCE * outer;
+    let distance = length(target);
+    let onto = |radius: f64| {
+        let direction = unit(target).or_else(|| unit(toward)).unwrap_or(Vec2::x());
+        direction * radius
+    };
+    if distance > outer {
+        let nearest = onto(outer);
+        if distance <= outer + slack { Reach::Inside(nearest) } else { Reach::Outside(nearest) }
+    } else if distance < inner {
+        let nearest = onto(inner);
+        if distance >= inner - slack { Reach::Inside(nearest) } else { Reach::Outside(nearest) }
+    } else {
+        Reach::Inside(target)
+    }
+}
+
+/// Solves one target from the seed's joint points `old` (`n + 1`, base first) into `new`.
+///
+/// With `clamp` an unreachable target is replaced by the nearest workspace point
+/// ([`Status::Clamped`]); without it `new` is left untouched ([`Status::Unreachable`]).
+/// O(n), no iteration, no allocation.
+///
+/// ```
+/// use planarik::{sweep::{solve_points, Status}, Chain, Vec2};
+/// let arm = Chain::new(&[1.0, 1.0, 1.0]).unwrap();
+/// let mut old = [Vec2::zeros(); 4];
+/// arm.joint_points(&[1.0, 0.5, 0.0], &mut old);
+/// let mut new = [Vec2::zeros(); 4];
+/// let status = solve_points(&arm, &old, Vec2::new(1.5, 1.0), false, &mut new);
+/// assert_eq!(status, Status::Solved);
+/// assert!((new[3] - Vec2::new(1.5, 1.0)).norm() < 1e-15);
+/// for k in 1..4 {
+///     assert!(((new[k] - new[k - 1]).norm() - 1.0).abs() < 1e-14);
+/// }
+/// ```
+pub fn solve_points(chain: &Chain, old: &[Vec2], target: Vec2, clamp: bool, new: &mut [Vec2]) -> Status {
+    let n = chain.n();
+    debug_assert!(old.len() == n + 1 && new.len() == n + 1);
+    let (goal, status) = match reach(chain, target, old[n]) {
+        Reach::Inside(goal) => (goal, Status::Solved),
+        Reach::Outside(nearest) if clamp => (nearest, Status::Clamped),
+        Reach::Outside(_) => return Status::Unreachable,
+    };
+    new[n] = goal;
+    for k in (2..n).rev() {
+        new[k] = place_joint(chain, k, new[k + 1], old[k], old[k + 1]);
+    }
+    new[1] = close(chain, new[2], old[1]);
+    new[0] = Vec2::zeros();
+    status
+}
+
+/// Joint point `k` given the already placed joint `k + 1` (paper steps 1-5 and 9).
+#[inline]
+fn place_joint(chain: &Chain, k: usize, next: Vec2, old: Vec2, old_next: Vec2) -> Vec2 {
+    let link = chain.length(k + 1);
+    // No direction toward the old joint when it sits on the moved neighbour: keep the old link's.
+    let direction = unit(old - next).or_else(|| unit(old - old_next)).unwrap_or(Vec2::x());
+    let candidate = next + direction * link;
+    let squared = candidate.norm_squared();
+    let (inner, outer) = (chain.inner(k), chain.outer(k));
+    if squared > outer * outer {
+        nearer_intersection(outer, next, link, old)
+    } else if squared < inner * inner {
+        nearer_intersection(inner, next, link, old)
+    } else {
+        candidate
+    }
+}
+
+/// Joint point 1: circle(0, `l_1`) meets circle(`p_2`, `l_2`) nearer the old joint (steps 6-8).
+/// `p_2 = 0` (only when `l_1 = l_2`) keeps the old joint's direction.
+#[inline]
+fn close(chain: &Chain, second: Vec2, old_first: Vec2) -> Vec2 {
+    nearer_intersection(chain.length(1), second, chain.length(2), old_first)
+}
+
+/// Link angles of joint points: `q_i = atan2` of link `i`, radians.
+#[inline]
+pub fn link_angles(points: &[Vec2], q: &mut [f64]) {
+    for (angle, pair) in q.iter_mut().zip(points.windows(2)) {
+        let link = pair[1] - pair[0];
+        *angle = link.y.atan2(link.x);
+    }
+}

@@ -124,12 +124,23 @@ pub fn solve_batch(
     }
     let clamp = policy == Unreachable::Clamp;
     let shared_old = seeds.shared.then(|| points_of(chain, seeds.row(0)));
-    let mut out = Solved { link_angles: vec![0.0; batch * n], status: vec![0; batch] };
-    let buffers = (Rows::new(&mut out.link_angles, n), Rows::new(&mut out.status, 1));
+    let mut out = Solved {
+        link_angles: vec![0.0; batch * n],
+        status: vec![0; batch],
+    };
+    let buffers = (
+        Rows::new(&mut out.link_angles, n),
+        Rows::new(&mut out.status, 1),
+    );
     for_each_block(threads, buffers, block_rows(n + 1), |first, (q, status)| {
         let mut old = vec![Vec2::zeros(); n + 1];
         let mut new = vec![Vec2::zeros(); n + 1];
-        for (r, (q_row, code)) in q.data.chunks_exact_mut(n).zip(status.data.iter_mut()).enumerate() {
+        for (r, (q_row, code)) in q
+            .data
+            .chunks_exact_mut(n)
+            .zip(status.data.iter_mut())
+            .enumerate()
+        {
             let row = first + r;
             let seed_points = match &shared_old {
                 Some(points) => points.as_slice(),
@@ -159,12 +170,21 @@ pub fn plan_batch(
     let layout = plan_inputs(n, q0, paths)?;
     check_finite("q0", q0.data, q0.shape)?;
     check_finite("paths", paths.data, paths.shape)?;
-    let PlanInputs { q0, paths, batch, points } = layout;
+    let PlanInputs {
+        q0,
+        paths,
+        batch,
+        points,
+    } = layout;
     if policy == Unreachable::Raise {
         let shared = paths.shared;
         refuse_unreachable(chain, "paths", paths.data, |row| {
             let (b, m) = (row / points.max(1), row % points.max(1));
-            if shared { vec![m] } else { vec![b, m] }
+            if shared {
+                vec![m]
+            } else {
+                vec![b, m]
+            }
         })?;
     }
     let clamp = policy == Unreachable::Clamp;
@@ -178,7 +198,13 @@ pub fn plan_batch(
     if out.status.is_empty() {
         return Ok(out); // no rows: nothing to split (and chunks of width 0 do not exist)
     }
-    let kernel = PlanKernel { chain, q0, paths, points, clamp };
+    let kernel = PlanKernel {
+        chain,
+        q0,
+        paths,
+        points,
+        clamp,
+    };
     match seeding {
         // Every point is independent: parallel over all points of all paths.
         Seeding::Initial => {
@@ -187,7 +213,9 @@ pub fn plan_batch(
                 Rows::new(&mut out.manipulability, 1),
                 Rows::new(&mut out.status, 1),
             );
-            for_each_block(threads, buffers, block_rows(n + 1), |first, block| kernel.initial(first, block))?
+            for_each_block(threads, buffers, block_rows(n + 1), |first, block| {
+                kernel.initial(first, block)
+            })?
         }
         // Each path is a chain of dependent solves: parallel over paths.
         Seeding::Previous => {
@@ -197,48 +225,69 @@ pub fn plan_batch(
                 Rows::new(&mut out.status, points),
             );
             let grain = block_rows(points.max(1) * (n + 1));
-            for_each_block(threads, buffers, grain, |first, block| kernel.previous(first, block))?
+            for_each_block(threads, buffers, grain, |first, block| {
+                kernel.previous(first, block)
+            })?
         }
     }
     Ok(out)
 }
 
 /// Manipulability of each pose of `q` `(..., n)` (link angles), shape `q.shape[:-1]` flat.
-pub fn manipulability_batch(chain: &Chain, q: ArrayRef<'_>, wrt: Wrt, threads: Option<usize>) -> Result<Vec<f64>> {
+pub fn manipulability_batch(
+    chain: &Chain,
+    q: ArrayRef<'_>,
+    wrt: Wrt,
+    threads: Option<usize>,
+) -> Result<Vec<f64>> {
     let n = chain.n();
     let rows = pose_rows(n, q.shape)?;
     check_finite("q", q.data, q.shape)?;
     let q = q.data;
     let mut out = vec![0.0; rows];
-    for_each_block(threads, Rows::new(&mut out, 1), block_rows(n + 1), |first, m| {
-        let mut points = vec![Vec2::zeros(); n + 1];
-        for (r, value) in m.data.iter_mut().enumerate() {
-            let row = first + r;
-            chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
-            *value = of_points(&points, wrt);
-        }
-    })?;
+    for_each_block(
+        threads,
+        Rows::new(&mut out, 1),
+        block_rows(n + 1),
+        |first, m| {
+            let mut points = vec![Vec2::zeros(); n + 1];
+            for (r, value) in m.data.iter_mut().enumerate() {
+                let row = first + r;
+                chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
+                *value = of_points(&points, wrt);
+            }
+        },
+    )?;
     Ok(out)
 }
 
 /// Joint points of each pose of `q` `(..., n)`: shape `(..., n + 1, 2)` flat.
-pub fn forward_kinematics_batch(chain: &Chain, q: ArrayRef<'_>, threads: Option<usize>) -> Result<Vec<f64>> {
+pub fn forward_kinematics_batch(
+    chain: &Chain,
+    q: ArrayRef<'_>,
+    threads: Option<usize>,
+) -> Result<Vec<f64>> {
     let n = chain.n();
     let rows = pose_rows(n, q.shape)?;
     check_finite("q", q.data, q.shape)?;
     let q = q.data;
     let width = 2 * (n + 1);
     let mut out = vec![0.0; rows * width];
-    for_each_block(threads, Rows::new(&mut out, width), block_rows(n + 1), |first, xy| {
-        let mut points = vec![Vec2::zeros(); n + 1];
-        for (r, row_out) in xy.data.chunks_exact_mut(width).enumerate() {
-            let row = first + r;
-            chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
-            for (pair, p) in row_out.chunks_exact_mut(2).zip(&points) {
-                pair.copy_from_slice(&[p.x, p.y]);
+    for_each_block(
+        threads,
+        Rows::new(&mut out, width),
+        block_rows(n + 1),
+        |first, xy| {
+            let mut points = vec![Vec2::zeros(); n + 1];
+            for (r, row_out) in xy.data.chunks_exact_mut(width).enumerate() {
+                let row = first + r;
+                chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
+                for (pair, p) in row_out.chunks_exact_mut(2).zip(&points) {
+                    pair.copy_from_slice(&[p.x, p.y]);
+                }
             }
-        }
-    })?;
+        },
+    )?;
     Ok(out)
 }
 
@@ -251,7 +300,14 @@ fn points_of(chain: &Chain, q: &[f64]) -> Vec<Vec2> {
 
 /// Solves one target into `new` and writes its link angles (NaN when unreachable).
 #[inline]
-fn solve_row(chain: &Chain, old: &[Vec2], target: Vec2, clamp: bool, new: &mut [Vec2], q: &mut [f64]) -> Status {
+fn solve_row(
+    chain: &Chain,
+    old: &[Vec2],
+    target: Vec2,
+    clamp: bool,
+    new: &mut [Vec2],
+    q: &mut [f64],
+) -> Status {
     let status = solve_points(chain, old, target, clamp, new);
     if status == Status::Unreachable {
         q.fill(f64::NAN);
@@ -304,7 +360,11 @@ impl PlanKernel<'_> {
         let mut old = vec![Vec2::zeros(); n + 1];
         let mut new = vec![Vec2::zeros(); n + 1];
         let mut seeded_path = None;
-        let rows = q.data.chunks_exact_mut(n).zip(m.data.iter_mut()).zip(status.data.iter_mut());
+        let rows = q
+            .data
+            .chunks_exact_mut(n)
+            .zip(m.data.iter_mut())
+            .zip(status.data.iter_mut());
         for (r, ((q_row, m_value), code)) in rows.enumerate() {
             let (b, point) = ((first + r) / self.points, (first + r) % self.points);
             let seed_key = if self.q0.shared { 0 } else { b };
@@ -313,8 +373,19 @@ impl PlanKernel<'_> {
                 seeded_path = Some(seed_key);
             }
             let xy = &self.paths.row(b)[2 * point..2 * point + 2];
-            let s = solve_row(self.chain, &old, Vec2::new(xy[0], xy[1]), self.clamp, &mut new, q_row);
-            *m_value = if s == Status::Unreachable { f64::NAN } else { of_points(&new, Wrt::Link) };
+            let s = solve_row(
+                self.chain,
+                &old,
+                Vec2::new(xy[0], xy[1]),
+                self.clamp,
+                &mut new,
+                q_row,
+            );
+            *m_value = if s == Status::Unreachable {
+                f64::NAN
+            } else {
+                of_points(&new, Wrt::Link)
+            };
             *code = s as u8;
         }
     }
@@ -325,7 +396,10 @@ impl PlanKernel<'_> {
         let mut old = vec![Vec2::zeros(); n + 1];
         let mut new = vec![Vec2::zeros(); n + 1];
         let (points, width) = (self.points, self.points * n);
-        let paths = q.data.chunks_exact_mut(width).zip(m.data.chunks_exact_mut(points));
+        let paths = q
+            .data
+            .chunks_exact_mut(width)
+            .zip(m.data.chunks_exact_mut(points));
         for (r, ((q_path, m_path), status_path)) in
             paths.zip(status.data.chunks_exact_mut(points)).enumerate()
         {

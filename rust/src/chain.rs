@@ -35,7 +35,11 @@ impl Chain {
         }
         for (index, &value) in lengths.iter().enumerate() {
             if !value.is_finite() {
-                return Err(Error::NonFinite { arg: "lengths", index: format!("[{index}]"), value });
+                return Err(Error::NonFinite {
+                    arg: "lengths",
+                    index: format!("[{index}]"),
+                    value,
+                });
             }
             if value <= 0.0 {
                 return Err(Error::NonPositiveLength { index, value });
@@ -49,7 +53,11 @@ impl Chain {
             longest = longest.max(l);
             inner[k + 1] = (2.0 * longest - outer[k + 1]).max(0.0);
         }
-        Ok(Self { lengths: lengths.to_vec(), outer, inner })
+        Ok(Self {
+            lengths: lengths.to_vec(),
+            outer,
+            inner,
+        })
     }
 
     /// The number of links `n`.

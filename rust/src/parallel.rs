@@ -87,7 +87,12 @@ where
     Ok(())
 }
 
-fn split_and_run<O: SplitRows, F: Fn(usize, O) + Sync>(out: O, first: usize, grain: usize, kernel: &F) {
+fn split_and_run<O: SplitRows, F: Fn(usize, O) + Sync>(
+    out: O,
+    first: usize,
+    grain: usize,
+    kernel: &F,
+) {
     let rows = out.rows();
     if rows <= grain {
         kernel(first, out);
@@ -108,7 +113,10 @@ type Pools = Vec<(usize, Arc<ThreadPool>)>;
 /// small batch.
 fn pool(k: usize) -> Result<Arc<ThreadPool>> {
     static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
-    let mut pools = POOLS.get_or_init(|| Mutex::new(Vec::new())).lock().unwrap_or_else(|e| e.into_inner());
+    let mut pools = POOLS
+        .get_or_init(|| Mutex::new(Vec::new()))
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
     if let Some((_, found)) = pools.iter().find(|(size, _)| *size == k) {
         return Ok(Arc::clone(found));
     }

@@ -19,7 +19,11 @@ type Out<'py, T> = Bound<'py, PyArrayDyn<T>>;
 /// The contiguous entries of `array`, or a planarik error naming `arg`.
 fn entries<'a>(py: Python<'_>, arg: &str, array: &'a F64Array<'_>) -> PyResult<&'a [f64]> {
     array.as_slice().map_err(|_| {
-        exception(py, "InvalidInputError", format!("{arg}: expected a C-contiguous float64 array"))
+        exception(
+            py,
+            "InvalidInputError",
+            format!("{arg}: expected a C-contiguous float64 array"),
+        )
     })
 }
 
@@ -39,7 +43,9 @@ fn detached<T: Send>(py: Python<'_>, job: impl FnOnce() -> crate::Result<T> + Se
     match py.detach(|| catch_unwind(AssertUnwindSafe(job))) {
         Ok(Ok(value)) => Ok(value),
         Ok(Err(error)) => Err(to_pyerr(py, error)),
-        Err(_) => Err(PyRuntimeError::new_err("planarik internal error: the core panicked (a bug; please report it)")),
+        Err(_) => Err(PyRuntimeError::new_err(
+            "planarik internal error: the core panicked (a bug; please report it)",
+        )),
     }
 }
 
@@ -56,11 +62,14 @@ fn exception_with(
     message: String,
     details: impl FnOnce(&Bound<'_, PyDict>) -> PyResult<()>,
 ) -> PyErr {
-    let built = py.import("planarik.errors").and_then(|module| module.getattr(class)).and_then(|cls| {
-        let kwargs = PyDict::new(py);
-        details(&kwargs)?;
-        cls.call((message.clone(),), Some(&kwargs))
-    });
+    let built = py
+        .import("planarik.errors")
+        .and_then(|module| module.getattr(class))
+        .and_then(|cls| {
+            let kwargs = PyDict::new(py);
+            details(&kwargs)?;
+            cls.call((message.clone(),), Some(&kwargs))
+        });
     match built {
         Ok(instance) => PyErr::from_value(instance),
         Err(_) => PyValueError::new_err(message),
@@ -76,7 +85,13 @@ fn to_pyerr(py: Python<'_>, error: Error) -> PyErr {
             "InvalidInputError"
         }
         Error::ThreadPool(_) => "PlanarikError",
-        Error::Unreachable { index, distance, inner, outer, .. } => {
+        Error::Unreachable {
+            index,
+            distance,
+            inner,
+            outer,
+            ..
+        } => {
             return exception_with(py, "UnreachableTargetError", message, |kwargs| {
                 kwargs.set_item("index", index)?;
                 kwargs.set_item("distance", distance)?;
@@ -89,7 +104,11 @@ fn to_pyerr(py: Python<'_>, error: Error) -> PyErr {
 }
 
 /// A new numpy array of `shape` owning `data` (no copy).
-fn to_numpy<'py, T: numpy::Element>(py: Python<'py>, shape: &[usize], data: Vec<T>) -> PyResult<Out<'py, T>> {
+fn to_numpy<'py, T: numpy::Element>(
+    py: Python<'py>,
+    shape: &[usize],
+    data: Vec<T>,
+) -> PyResult<Out<'py, T>> {
     let array = ArrayD::from_shape_vec(IxDyn(shape), data)
         .map_err(|e| PyRuntimeError::new_err(format!("planarik internal error: {e}")))?;
     Ok(array.into_pyarray(py))
@@ -113,10 +132,18 @@ fn solve_batch<'py>(
     let chain = chain_of(py, &lengths)?;
     let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
     let threads = threads_of(py, threads)?;
-    let (seeds, targets) = (borrow(py, "seeds", &seeds)?, borrow(py, "targets", &targets)?);
-    let solved = detached(py, || batch::solve_batch(&chain, seeds, targets, policy, threads))?;
+    let (seeds, targets) = (
+        borrow(py, "seeds", &seeds)?,
+        borrow(py, "targets", &targets)?,
+    );
+    let solved = detached(py, || {
+        batch::solve_batch(&chain, seeds, targets, policy, threads)
+    })?;
     let rows = solved.status.len();
-    Ok((to_numpy(py, &[rows, chain.n()], solved.link_angles)?, to_numpy(py, &[rows], solved.status)?))
+    Ok((
+        to_numpy(py, &[rows, chain.n()], solved.link_angles)?,
+        to_numpy(py, &[rows], solved.status)?,
+    ))
 }
 
 #[pyfunction]
@@ -135,7 +162,9 @@ fn plan_batch<'py>(
     let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
     let threads = threads_of(py, threads)?;
     let (q0, paths) = (borrow(py, "q0", &q0)?, borrow(py, "paths", &paths)?);
-    let planned = detached(py, || batch::plan_batch(&chain, q0, paths, seeding, policy, threads))?;
+    let planned = detached(py, || {
+        batch::plan_batch(&chain, q0, paths, seeding, policy, threads)
+    })?;
     let (batch, points) = (planned.batch, planned.points);
     Ok((
         to_numpy(py, &[batch, points, chain.n()], planned.link_angles)?,

@@ -22,12 +22,31 @@ impl<'a> ArrayRef<'a> {
     }
 
     /// The array as one shared row (shape `row`) or one row per batch row (shape `(B, *row)`).
-    fn broadcast(&self, arg: &'static str, row: &[usize], expected: &str) -> Result<(Broadcast<'a>, Option<usize>)> {
+    fn broadcast(
+        &self,
+        arg: &'static str,
+        row: &[usize],
+        expected: &str,
+    ) -> Result<(Broadcast<'a>, Option<usize>)> {
         let width = row.iter().product();
         if self.shape == row {
-            Ok((Broadcast { data: self.data, width, shared: true }, None))
+            Ok((
+                Broadcast {
+                    data: self.data,
+                    width,
+                    shared: true,
+                },
+                None,
+            ))
         } else if self.shape.len() == row.len() + 1 && &self.shape[1..] == row {
-            Ok((Broadcast { data: self.data, width, shared: false }, Some(self.shape[0])))
+            Ok((
+                Broadcast {
+                    data: self.data,
+                    width,
+                    shared: false,
+                },
+                Some(self.shape[0]),
+            ))
         } else {
             Err(shape_error(arg, expected, self.shape))
         }
@@ -35,7 +54,11 @@ impl<'a> ArrayRef<'a> {
 }
 
 /// Seeds `(n,)` or `(B, n)` for targets `(B, 2)`: the seeds as a broadcast, and `B`.
-pub fn solve_inputs<'a>(n: usize, seeds: ArrayRef<'a>, targets: ArrayRef<'_>) -> Result<(Broadcast<'a>, usize)> {
+pub fn solve_inputs<'a>(
+    n: usize,
+    seeds: ArrayRef<'a>,
+    targets: ArrayRef<'_>,
+) -> Result<(Broadcast<'a>, usize)> {
     let batch = match targets.shape {
         [rows, 2] => *rows,
         _ => return Err(shape_error("targets", "(B, 2)", targets.shape)),
@@ -44,7 +67,10 @@ pub fn solve_inputs<'a>(n: usize, seeds: ArrayRef<'a>, targets: ArrayRef<'_>) ->
     match rows {
         Some(rows) if rows != batch => Err(shape_error(
             "seeds",
-            &format!("({n},) or ({batch}, {n}) to match targets {}", format_shape(targets.shape)),
+            &format!(
+                "({n},) or ({batch}, {n}) to match targets {}",
+                format_shape(targets.shape)
+            ),
             &[rows, n],
         )),
         _ => Ok((seeds, batch)),
@@ -74,13 +100,21 @@ pub fn plan_inputs<'a>(n: usize, q0: ArrayRef<'a>, paths: ArrayRef<'a>) -> Resul
     let (q0_rows, q0_batch) = q0.broadcast("q0", &[n], &format!("({n},) or (B, {n})"))?;
     let batch = match (q0_batch, paths_batch) {
         (Some(a), Some(b)) if a != b => {
-            let expected = format!("({n},) or ({b}, {n}) to match paths {}", format_shape(paths.shape));
+            let expected = format!(
+                "({n},) or ({b}, {n}) to match paths {}",
+                format_shape(paths.shape)
+            );
             return Err(shape_error("q0", &expected, q0.shape));
         }
         (Some(rows), _) | (None, Some(rows)) => rows,
         (None, None) => 1,
     };
-    Ok(PlanInputs { q0: q0_rows, paths: path_rows, batch, points })
+    Ok(PlanInputs {
+        q0: q0_rows,
+        paths: path_rows,
+        batch,
+        points,
+    })
 }
 
 /// The number of poses in `q` of shape `(..., n)`.

@@ -44,10 +44,18 @@ pub fn reach(chain: &Chain, target: Vec2, toward: Vec2) -> Reach {
     };
     if distance > outer {
         let nearest = onto(outer);
-        if distance <= outer + slack { Reach::Inside(nearest) } else { Reach::Outside(nearest) }
+        if distance <= outer + slack {
+            Reach::Inside(nearest)
+        } else {
+            Reach::Outside(nearest)
+        }
     } else if distance < inner {
         let nearest = onto(inner);
-        if distance >= inner - slack { Reach::Inside(nearest) } else { Reach::Outside(nearest) }
+        if distance >= inner - slack {
+            Reach::Inside(nearest)
+        } else {
+            Reach::Outside(nearest)
+        }
     } else {
         Reach::Inside(target)
     }
@@ -72,7 +80,13 @@ pub fn reach(chain: &Chain, target: Vec2, toward: Vec2) -> Reach {
 ///     assert!(((new[k] - new[k - 1]).norm() - 1.0).abs() < 1e-14);
 /// }
 /// ```
-pub fn solve_points(chain: &Chain, old: &[Vec2], target: Vec2, clamp: bool, new: &mut [Vec2]) -> Status {
+pub fn solve_points(
+    chain: &Chain,
+    old: &[Vec2],
+    target: Vec2,
+    clamp: bool,
+    new: &mut [Vec2],
+) -> Status {
     let n = chain.n();
     debug_assert!(old.len() == n + 1 && new.len() == n + 1);
     let (goal, status) = match reach(chain, target, old[n]) {
@@ -94,7 +108,9 @@ pub fn solve_points(chain: &Chain, old: &[Vec2], target: Vec2, clamp: bool, new:
 fn place_joint(chain: &Chain, k: usize, next: Vec2, old: Vec2, old_next: Vec2) -> Vec2 {
     let link = chain.length(k + 1);
     // No direction toward the old joint when it sits on the moved neighbour: keep the old link's.
-    let direction = unit(old - next).or_else(|| unit(old - old_next)).unwrap_or(Vec2::x());
+    let direction = unit(old - next)
+        .or_else(|| unit(old - old_next))
+        .unwrap_or(Vec2::x());
     let candidate = next + direction * link;
     let squared = candidate.norm_squared();
     let (inner, outer) = (chain.inner(k), chain.outer(k));

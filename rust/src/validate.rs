@@ -16,16 +16,22 @@ pub fn format_shape(shape: &[usize]) -> String {
 
 /// A shape error for `arg`.
 pub fn shape_error(arg: &'static str, expected: &str, shape: &[usize]) -> Error {
-    Error::Shape { arg, expected: expected.to_string(), got: format_shape(shape) }
+    Error::Shape {
+        arg,
+        expected: expected.to_string(),
+        got: format_shape(shape),
+    }
 }
 
 /// Fails on the first NaN or infinity of the row-major array `data` of shape `shape`.
 pub fn check_finite(arg: &'static str, data: &[f64], shape: &[usize]) -> Result<()> {
     match data.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(flat) => {
-            Err(Error::NonFinite { arg, index: format_index(&unravel(flat, shape)), value: data[flat] })
-        }
+        Some(flat) => Err(Error::NonFinite {
+            arg,
+            index: format_index(&unravel(flat, shape)),
+            value: data[flat],
+        }),
     }
 }
 
@@ -57,5 +63,9 @@ pub fn check_threads(threads: Option<i64>) -> Result<Option<usize>> {
 }
 
 fn bad_threads(k: i64) -> Error {
-    Error::BadOption { arg: "threads", allowed: "None or an integer >= 1", got: k.to_string() }
+    Error::BadOption {
+        arg: "threads",
+        allowed: "None or an integer >= 1",
+        got: k.to_string(),
+    }
 }

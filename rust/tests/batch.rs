@@ -1,0 +1,172 @@
+//! The batch engine: shapes, policies, errors and thread-count independence.
+
+mod common;
+
+use common::Rng;
+use planarik::batch::{plan_batch, solve_batch, Seeding, Unreachable};
+use planarik::shapes::ArrayRef;
+use planarik::{Chain, Error};
+
+fn random_targets(count: usize, reach: f64, seed: u64) -> Vec<f64> {
+    let mut rng = Rng(seed);
+    (0..count)
+        .flat_map(|_| [rng.range(-1.2, 1.2) * reach, rng.range(-1.2, 1.2) * reach])
+        .collect()
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let arm = Chain::new(&[4.0, 3.5, 3.0, 2.5, 2.0]).unwrap();
+    let targets = random_targets(50_000, 15.0, 1);
+    let seeds = [2.6, 1.57, 1.4, 1.05, 0.7];
+    let run = |threads| {
+        let t = ArrayRef::new(&targets, &[50_000, 2]);
+        solve_batch(
+            &arm,
+            ArrayRef::new(&seeds, &[5]),
+            t,
+            Unreachable::Clamp,
+            threads,
+        )
+        .unwrap()
+    };
+    let one = run(Some(1));
+    for threads in [Some(2), Some(3), None] {
+        let other = run(threads);
+        assert_eq!(one.status, other.status);
+        let same = one
+            .link_angles
+            .iter()
+            .zip(&other.link_angles)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same, "threads {threads:?} differ");
+    }
+}
+
+#[test]
+fn a_shared_seed_equals_the_seed_repeated() {
+    let arm = Chain::new(&[1.0, 2.0, 1.5]).unwrap();
+    let targets = random_targets(1_000, 4.5, 2);
+    let seed = [0.1, 0.2, 0.3];
+    let repeated: Vec<f64> = seed.iter().copied().cycle().take(3_000).collect();
+    let t = ArrayRef::new(&targets, &[1_000, 2]);
+    let shared = solve_batch(&arm, ArrayRef::new(&seed, &[3]), t, Unreachable::Nan, None).unwrap();
+    let rows = solve_batch(
+        &arm,
+        ArrayRef::new(&repeated, &[1_000, 3]),
+        t,
+        Unreachable::Nan,
+        None,
+    )
+    .unwrap();
+    assert_eq!(shared.status, rows.status);
+    let same = shared
+        .link_angles
+        .iter()
+        .zip(&rows.link_angles)
+        .all(|(a, b)| a.to_bits() == b.to_bits());
+    assert!(same);
+    assert!(shared.status.contains(&2) && shared.status.contains(&0));
+}
+
+#[test]
+fn errors_name_the_argument_and_the_first_bad_row() {
+    let arm = Chain::new(&[1.0, 1.0]).unwrap();
+    let mut targets = vec![0.5; 2_000];
+    targets[723 * 2 + 1] = f64::NAN;
+    let t = ArrayRef::new(&targets, &[1_000, 2]);
+    let err = solve_batch(
+        &arm,
+        ArrayRef::new(&[0.0, 0.0], &[2]),
+        t,
+        Unreachable::Nan,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "targets: entry [723, 1] is NaN; every entry must be finite"
+    );
+
+    targets[723 * 2 + 1] = 0.5;
+    targets[10 * 2] = 5.0;
+    let t = ArrayRef::new(&targets, &[1_000, 2]);
+    let err = solve_batch(
+        &arm,
+        ArrayRef::new(&[0.0, 0.0], &[2]),
+        t,
+        Unreachable::Raise,
+        None,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, Error::Unreachable { ref index, .. } if index == "[10]"),
+        "{err}"
+    );
+
+    let bad_seeds = ArrayRef::new(&[0.0; 6], &[3, 2]);
+    let err = solve_batch(&arm, bad_seeds, t, Unreachable::Nan, None).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("seeds: expected shape (2,) or (1000, 2)"),
+        "{err}"
+    );
+    assert!(matches!(
+        Chain::new(&[1.0, -1.0]),
+        Err(Error::NonPositiveLength { index: 1, .. })
+    ));
+    assert!(matches!(
+        Unreachable::parse("drop"),
+        Err(Error::BadOption {
+            arg: "unreachable",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn empty_batches_are_fine() {
+    let arm = Chain::new(&[1.0, 1.0]).unwrap();
+    let seeds = ArrayRef::new(&[0.0, 0.0], &[2]);
+    let solved = solve_batch(
+        &arm,
+        seeds,
+        ArrayRef::new(&[], &[0, 2]),
+        Unreachable::Nan,
+        None,
+    )
+    .unwrap();
+    assert!(solved.status.is_empty() && solved.link_angles.is_empty());
+    let planned = plan_batch(
+        &arm,
+        seeds,
+        ArrayRef::new(&[], &[0, 2]),
+        Seeding::Previous,
+        Unreachable::Nan,
+        None,
+    );
+    assert_eq!(planned.unwrap().batch, 1);
+}
+
+#[test]
+fn previous_seeding_skips_an_unreachable_point() {
+    let arm = Chain::new(&[1.0, 1.0, 1.0]).unwrap();
+    let q0 = [0.3, 0.6, 0.9];
+    let with_gap = [2.0, 1.0, 9.0, 9.0, 1.5, 1.5];
+    let without = [2.0, 1.0, 1.5, 1.5];
+    let plan = |path: &[f64], m| {
+        plan_batch(
+            &arm,
+            ArrayRef::new(&q0, &[3]),
+            ArrayRef::new(path, &[m, 2]),
+            Seeding::Previous,
+            Unreachable::Nan,
+            Some(1),
+        )
+        .unwrap()
+    };
+    let (gap, clean) = (plan(&with_gap, 3), plan(&without, 2));
+    assert_eq!(gap.status, vec![0, 2, 0]);
+    assert!(gap.link_angles[3..6].iter().all(|v| v.is_nan()) && gap.manipulability[1].is_nan());
+    assert_eq!(&gap.link_angles[6..9], &clean.link_angles[3..6]);
+}

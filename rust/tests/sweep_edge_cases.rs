@@ -152,9 +152,9 @@ fn reach_special_case_keeps_each_joint_inside_its_annulus() {
     let (status, new) = solve(&arm, &seed, target, false);
     assert_eq!(status, Status::Solved);
     assert_exact(&arm, &new, target);
-    for k in 1..=5 {
+    for (k, joint) in new.iter().enumerate() {
         assert!(
-            new[k].norm() <= arm.outer(k) * (1.0 + 1e-12),
+            joint.norm() <= arm.outer(k) * (1.0 + 1e-12),
             "joint {k} beyond reach"
         );
     }

@@ -144,14 +144,25 @@ fn concentric_closure_keeps_the_old_first_joint_direction() {
 
 #[test]
 fn reach_special_case_keeps_each_joint_inside_its_annulus() {
-    // A target far along +x from a seed curled to the left: the line construction would put
-    // joints beyond their reach; the reach circle takes over (paper step 9).
+    // Seed: links 1-4 stretched toward (3.9, 0.9). For the target (4.5, 0) the line toward the old
+    // joint 4 puts the new joint 4 beyond R_4 = 4; the reach circle takes over (paper step 9).
     let arm = Chain::new(&[1.0, 1.0, 1.0, 1.0, 1.0]).unwrap();
-    let seed = [FRAC_PI_2, PI, -FRAC_PI_2, 0.0, FRAC_PI_2];
-    let target = Vec2::new(4.9, 0.3);
+    let seed = [0.2268, 0.2268, 0.2268, 0.2268, 0.0];
+    let target = Vec2::new(4.5, 0.0);
+    let mut old = vec![Vec2::zeros(); 6];
+    arm.joint_points(&seed, &mut old);
+    let line_candidate = target + (old[4] - target).normalize();
+    assert!(
+        line_candidate.norm() > arm.outer(4),
+        "the case is not exercised"
+    );
     let (status, new) = solve(&arm, &seed, target, false);
     assert_eq!(status, Status::Solved);
     assert_exact(&arm, &new, target);
+    assert!(
+        (new[4].norm() - arm.outer(4)).abs() < 1e-12,
+        "joint 4 not on its reach circle"
+    );
     for (k, joint) in new.iter().enumerate() {
         assert!(
             joint.norm() <= arm.outer(k) * (1.0 + 1e-12),

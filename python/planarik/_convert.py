@@ -25,9 +25,7 @@ def as_float_array(name: str, value: Any) -> np.ndarray:
     except (ValueError, TypeError) as error:  # ragged nested lists, for one
         raise ShapeError(f"{name}: cannot be read as a rectangular array ({error})") from None
     if array.dtype.kind not in _NUMERIC_KINDS:
-        raise InvalidDTypeError(
-            f"{name}: expected a real numeric array, got dtype {array.dtype}"
-        )
+        raise InvalidDTypeError(f"{name}: expected a real numeric array, got dtype {array.dtype}")
     return np.ascontiguousarray(array, dtype=np.float64)
 
 

@@ -183,9 +183,7 @@ class PlanarArm:
         check_shape("q0", q0, (self.n,))
         if path.ndim != 2 or path.shape[1] != 2:
             raise ShapeError(f"path: expected shape (M, 2), got {path.shape}")
-        q, m, status = plan_batch(
-            self._lengths, q0, path, seeding=seeding, unreachable=unreachable
-        )
+        q, m, status = plan_batch(self._lengths, q0, path, seeding=seeding, unreachable=unreachable)
         q, m, status = q[0], m[0], status[0]
         points = np.full((len(path), self.n + 1, 2), np.nan)
         solved = status != STATUS_UNREACHABLE
@@ -203,4 +201,3 @@ class PlanarArm:
             inner=inner,
             outer=outer,
         )
-

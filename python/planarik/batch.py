@@ -7,7 +7,7 @@ work, naming the argument and the first bad index. Results do not depend on ``th
 
 from __future__ import annotations
 
-from typing import NamedTuple, Optional
+from typing import NamedTuple
 
 import numpy as np
 
@@ -48,7 +48,7 @@ def solve_batch(
     targets: np.ndarray,
     *,
     unreachable: str = "nan",
-    threads: Optional[int] = None,
+    threads: int | None = None,
 ) -> SolveBatchResult:
     """Solve many targets, each from its seed configuration.
 
@@ -88,7 +88,7 @@ def plan_batch(
     *,
     seeding: str = "initial",
     unreachable: str = "nan",
-    threads: Optional[int] = None,
+    threads: int | None = None,
 ) -> PlanBatchResult:
     """Plan many paths of end-effector points.
 
@@ -127,7 +127,7 @@ def plan_batch(
 
 
 def manipulability(
-    lengths: np.ndarray, q: np.ndarray, *, wrt: str = "link", threads: Optional[int] = None
+    lengths: np.ndarray, q: np.ndarray, *, wrt: str = "link", threads: int | None = None
 ) -> np.ndarray:
     """Yoshikawa's manipulability ``sqrt(det(J J^T))`` of the end-effector position.
 
@@ -156,7 +156,7 @@ def manipulability(
 
 
 def forward_kinematics(
-    lengths: np.ndarray, q: np.ndarray, *, threads: Optional[int] = None
+    lengths: np.ndarray, q: np.ndarray, *, threads: int | None = None
 ) -> np.ndarray:
     """Joint points of link angles ``q``.
 

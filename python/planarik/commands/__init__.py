@@ -1,0 +1,1 @@
+"""Subcommands of the ``planarik`` command line, one module each."""

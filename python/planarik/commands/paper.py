@@ -1,0 +1,159 @@
+"""``planarik paper``: the paper's example, Tables 1-6 beside the published values, figures."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .. import paper
+from ..arm import Plan
+
+ROW_LABELS = ("start",) + tuple(f"point {i}" for i in range(2, 11)) + ("target",)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "paper",
+        help="reproduce the paper's 5-link example: Tables 1-6 and Figs. 11-16",
+        description=(
+            "Plans the paper's 5-link example with both seedings, prints Tables 1-6 with each "
+            "value beside the published one and the deviation, and writes the figures."
+        ),
+    )
+    parser.add_argument(
+        "--out", type=Path, default=Path("paper-figures"), help="folder for the PNG figures"
+    )
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    data = paper.published()
+    ex = paper.example(data)
+    plans = paper.plans(ex)
+    print(_header(ex, data))
+    tables = paper.table_comparisons(plans, data)
+    for table in tables:
+        print(_format_table(table))
+    print(_summary(tables, paper.published_link_errors(data), plans, ex))
+    _figures(ex, plans, args.out)
+    return 0
+
+
+def _header(ex: paper.Example, data: dict) -> str:
+    start, target = ex.path[0], ex.path[-1]
+    pub_start = data["published_initial_point"]
+    return "\n".join(
+        [
+            "The paper's example: lengths 4, 3.5, 3, 2.5, 2; q0 = 150, 90, 80, 60, 40 deg;",
+            f"path y = a + b x with b = {data['slope_b']:g} to x = {data['target_x']:g}, "
+            f"{len(ex.path)} points.",
+            f"  initial point ({start[0]:.4f}, {start[1]:.4f})   published "
+            f"({pub_start[0]:.4f}, {pub_start[1]:.4f})",
+            f"  a = {ex.a:.4f}   published {data['published_a']:.4f};   target y = "
+            f"{target[1]:.4f}   published {data['published_target_y']:.4f}",
+            "Each cell: planarik / published / deviation (planarik - published).",
+            "",
+        ]
+    )
+
+
+def _format_table(table: paper.TableComparison) -> str:
+    # The origin column is 0 in both and is left out to keep rows readable.
+    keep = [i for i, name in enumerate(table.columns) if not name.endswith("origin")]
+    head = f"{'':>9} " + " ".join(f"{table.columns[i]:^26}" for i in keep)
+    lines = [f"Table {table.number}: {table.title}", head]
+    for label, ours, pub, dev in zip(ROW_LABELS, table.ours, table.published, table.deviation):
+        cells = [f"{ours[i]:8.4f} {pub[i]:8.4f} {dev[i]:+8.1e}" for i in keep]
+        lines.append(f"{label:>9} " + " ".join(f"{c:^26}" for c in cells))
+    worst = " ".join(f"{'max |dev| ' + format(table.worst[i], '.1e'):^26}" for i in keep)
+    lines.append(f"{'':>9} {worst}")
+    return "\n".join(lines) + "\n"
+
+
+def _summary(tables, link_errors, plans: dict[str, Plan], ex: paper.Example) -> str:
+    lines = ["Deviation summary (largest |planarik - published| per column group):"]
+    for table in tables:
+        groups = _groups(table)
+        parts = [f"{name} {worst:.1e} (bound {bound:g})" for name, worst, bound in groups]
+        verdict = "within DESIGN.md section 7" if table.within else "OUTSIDE DESIGN.md section 7"
+        lines.append(f"  Table {table.number}: " + "; ".join(parts) + f"  -> {verdict}")
+    reach = ex.arm.reach[1]
+    for seeding, plan in plans.items():
+        links = np.diff(plan.joint_points, axis=1)
+        length_error = np.abs(np.hypot(links[..., 0], links[..., 1]) - ex.arm.lengths).max()
+        ee_error = np.abs(plan.end_effector - plan.path).max()
+        lines.append(
+            f"  planarik, {seeding} seeding: link lengths exact to {length_error:.1e}, end "
+            f"effector on the path to {ee_error:.1e} (contract 1e-12 x reach = {1e-12 * reach:.0e})"
+        )
+    for seeding, errors in link_errors.items():
+        tables_of = "Tables 1-2" if seeding == "initial" else "Tables 4-5"
+        per_link = ", ".join(f"l{i + 1} {e:.4f}" for i, e in enumerate(errors))
+        lines.append(f"  published {tables_of}: their own link-length error {per_link}")
+    lines.append(
+        "  Why: the published joint 2 is off its link lengths (above), so exact geometry cannot"
+        " match it;\n  the baseline feeds each step's error into the next, so Tables 4-6 drift"
+        " further."
+    )
+    m = {s: p.manipulability for s, p in plans.items()}
+    lines.append(
+        f"  manipulability at the target: initial {m['initial'][-1]:.4f}, previous "
+        f"{m['previous'][-1]:.4f} (published 23.0570, 21.2937)"
+    )
+    return "\n".join(lines)
+
+
+def _groups(table: paper.TableComparison):
+    """(name, worst deviation, bound) for the column groups that have one bound each."""
+    worst, bounds, names = table.worst, table.tolerances, table.columns
+    if names[-1] == "m":
+        return [("angles", worst[:5].max(), bounds[0]), ("manipulability", worst[5], bounds[5])]
+    return [("joint 2", worst[1], bounds[1]), ("joints 3-5, end", worst[2:].max(), bounds[2])]
+
+
+def _figures(ex: paper.Example, plans: dict[str, Plan], out: Path) -> None:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+    except ImportError:
+        print(
+            '\nFigures skipped: matplotlib is not installed. pip install "planarik[plot]" and '
+            "run again to write them.",
+            file=sys.stderr,
+        )
+        return
+    from .. import plot
+
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    fig = plot.plot_pose(ex.arm, ex.q0, label="initial pose")
+    ax = fig.axes[0]
+    ax.plot(*ex.path.T, "o--", color=plot.PATH_COLOR, ms=4, label="path points")
+    ax.legend(loc="best")
+    ax.set_title("Initial pose and the desired path (paper Figs. 11-12)")
+    written.append(_save(plot, fig, out / "fig11-12_initial_pose_and_path.png"))
+    names = {
+        "initial": "fig14_plan_initial_seeding.png",
+        "previous": "fig15_plan_previous_seeding.png",
+    }
+    titles = {
+        "initial": "Proposed method: every point from q0 (Fig. 14)",
+        "previous": "Sheng et al. 2006: each point from the previous (Fig. 15)",
+    }
+    for seeding, plan in plans.items():
+        fig = plot.plot_plan(plan)
+        fig.axes[0].set_title(titles[seeding])
+        written.append(_save(plot, fig, out / names[seeding]))
+    fig = plot.plot_manipulability(plans)
+    fig.axes[0].set_title("Manipulability along the path (Fig. 16)")
+    written.append(_save(plot, fig, out / "fig16_manipulability.png"))
+    print("\nFigures written:\n" + "\n".join(f"  {path}" for path in written))
+
+
+def _save(plot, fig, path: Path) -> Path:
+    plot.save(fig, path)
+    return path

@@ -1,0 +1,317 @@
+"""End-effector paths for motion planning.
+
+A path is an ``(M, 2)`` float64 C-contiguous array of end-effector points, first point first. Every
+generator here includes both end points exactly (they are copied, not recomputed), so a planned
+motion starts and stops where the user asked, and ``circle`` returns a path whose last point is
+bitwise equal to its first, which is what makes a closed motion detectable.
+
+``steps`` always counts intervals: ``steps=10`` gives 11 points, as in the paper.
+
+Generators
+----------
+slope_line : the paper's line ``y = a + b x`` from a start point to a target x.
+segment : a straight segment between two points.
+polyline : points at equal arc length along a polyline through waypoints.
+arc : a circular arc between two angles.
+circle : a full, closed circle.
+resample : any user path resampled at equal arc length.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+
+import numpy as np
+
+from .errors import InvalidDTypeError, InvalidInputError, ShapeError
+
+__all__ = ["arc", "circle", "polyline", "resample", "segment", "slope_line"]
+
+# A guard against a tiny `spacing` silently asking for billions of points (16 bytes each).
+MAX_POINTS = 100_000_000
+
+
+def slope_line(start, slope, target_x, steps=10):
+    """The paper's straight path ``y = a + b x`` from ``start`` to the line's point at ``target_x``.
+
+    The intercept follows from the start point, ``a = start_y - b * start_x``.
+
+    Parameters
+    ----------
+    start : (2,) float
+        First path point (usually the end effector of the initial configuration).
+    slope : float
+        The slope ``b``.
+    target_x : float
+        x of the last path point; its y is ``a + b * target_x``.
+    steps : int, default 10
+        Number of equal intervals; the path has ``steps + 1`` points.
+
+    Returns
+    -------
+    (steps + 1, 2) float64
+        Points equally spaced in x (so also in arc length), ``start`` first, target last.
+
+    Examples
+    --------
+    The paper's example: start ``(-0.1611, 11.9051)``, ``b = -1``, target x 3 gives
+    ``a = 11.7440`` and the target ``(3, 8.7440)``.
+
+    >>> p = slope_line((-0.1611, 11.9051), -1.0, 3.0)
+    >>> p.shape, [round(float(v), 4) for v in p[-1]]
+    ((11, 2), [3.0, 8.744])
+    """
+    p0 = _point("start", start)
+    b = _finite_scalar("slope", slope)
+    x1 = _finite_scalar("target_x", target_x)
+    n = _steps("steps", steps)
+    intercept = p0[1] - b * p0[0]
+    return segment(p0, (x1, intercept + b * x1), n)
+
+
+def segment(p0, p1, steps):
+    """Equally spaced points on the straight segment from ``p0`` to ``p1``.
+
+    Parameters
+    ----------
+    p0, p1 : (2,) float
+        First and last point (both included exactly).
+    steps : int
+        Number of equal intervals; the path has ``steps + 1`` points.
+
+    Returns
+    -------
+    (steps + 1, 2) float64
+    """
+    a = _point("p0", p0)
+    b = _point("p1", p1)
+    n = _steps("steps", steps)
+    t = (np.arange(n + 1, dtype=np.float64) / n)[:, None]
+    # (1 - t) a + t b is exact at both ends (t = 0 and t = 1), unlike a + t (b - a).
+    out = (1.0 - t) * a + t * b
+    out[0], out[-1] = a, b
+    return np.ascontiguousarray(out)
+
+
+def polyline(waypoints, steps=None, spacing=None):
+    """Points at equal arc length along the polyline through ``waypoints``.
+
+    The first and last waypoints are the first and last path points. Interior waypoints (corners)
+    are on the path only where the equal spacing happens to land on them; every point lies on the
+    polyline. Give exactly one of ``steps`` and ``spacing``.
+
+    Parameters
+    ----------
+    waypoints : (K, 2) float, K >= 2
+        Corners of the polyline, in order. Repeated consecutive waypoints are allowed.
+    steps : int, optional
+        Number of equal arc-length intervals; the path has ``steps + 1`` points.
+    spacing : float, optional
+        Largest allowed distance along the polyline between consecutive points; the number of
+        intervals is ``ceil(L / spacing)`` for a polyline of length ``L`` (at least 1).
+
+    Returns
+    -------
+    (steps + 1, 2) float64
+    """
+    w = _waypoints("waypoints", waypoints)
+    if (steps is None) == (spacing is None):
+        raise InvalidInputError("polyline: give exactly one of steps and spacing")
+    if steps is not None:
+        n = _steps("steps", steps)
+    else:
+        n = _steps_for_spacing(_polyline_length(w), spacing)
+    return _equal_arc_length(w, n)
+
+
+def arc(center, radius, start_angle, end_angle, steps):
+    """Points at equal angle steps on a circular arc.
+
+    Parameters
+    ----------
+    center : (2,) float
+        Centre of the circle.
+    radius : float, >= 0
+        Radius of the circle.
+    start_angle, end_angle : float
+        Angles in radians from the +x axis; the arc runs counter-clockwise when
+        ``end_angle > start_angle`` and clockwise otherwise. More than one turn is allowed.
+    steps : int
+        Number of equal intervals; the path has ``steps + 1`` points.
+
+    Returns
+    -------
+    (steps + 1, 2) float64
+    """
+    c = _point("center", center)
+    r = _radius(radius)
+    a0 = _finite_scalar("start_angle", start_angle)
+    a1 = _finite_scalar("end_angle", end_angle)
+    n = _steps("steps", steps)
+    return _on_circle(c, r, np.linspace(a0, a1, n + 1))
+
+
+def circle(center, radius, steps, start_angle=0.0):
+    """A closed circle traced counter-clockwise, last point bitwise equal to the first.
+
+    Parameters
+    ----------
+    center : (2,) float
+        Centre of the circle.
+    radius : float, >= 0
+        Radius of the circle.
+    steps : int
+        Number of equal intervals (points around the circle); the path has ``steps + 1`` points.
+    start_angle : float, default 0.0
+        Angle of the first (and last) point in radians from the +x axis.
+
+    Returns
+    -------
+    (steps + 1, 2) float64
+    """
+    c = _point("center", center)
+    r = _radius(radius)
+    a0 = _finite_scalar("start_angle", start_angle)
+    n = _steps("steps", steps)
+    angles = a0 + (2.0 * math.pi / n) * np.arange(n + 1, dtype=np.float64)
+    out = _on_circle(c, r, angles)
+    # cos/sin of a0 + 2 pi differ from those of a0 in the last bits; closure must be exact.
+    out[-1] = out[0]
+    return out
+
+
+def resample(path, steps):
+    """Resample any path at equal arc length, keeping its first and last point exactly.
+
+    Parameters
+    ----------
+    path : (M, 2) float, M >= 2
+        The user's points, in order (treated as a polyline).
+    steps : int
+        Number of equal arc-length intervals; the result has ``steps + 1`` points.
+
+    Returns
+    -------
+    (steps + 1, 2) float64
+        A closed path (first point equal to last) stays closed.
+    """
+    return _equal_arc_length(_waypoints("path", path), _steps("steps", steps))
+
+
+# --- geometry -----------------------------------------------------------------------------------
+
+
+def _on_circle(center, radius, angles):
+    pts = np.empty((angles.size, 2), dtype=np.float64)
+    pts[:, 0] = center[0] + radius * np.cos(angles)
+    pts[:, 1] = center[1] + radius * np.sin(angles)
+    return pts
+
+
+def _segment_lengths(w):
+    d = np.diff(w, axis=0)
+    return np.hypot(d[:, 0], d[:, 1])
+
+
+def _polyline_length(w):
+    return float(_segment_lengths(w).sum())
+
+
+def _equal_arc_length(w, n):
+    """``n + 1`` points at equal arc length along the polyline ``w`` of shape (K, 2)."""
+    seg = _segment_lengths(w)
+    keep = np.concatenate(([True], seg > 0.0))
+    # Dropping zero-length segments keeps the cumulative length strictly increasing.
+    w, seg = w[keep], seg[keep[1:]]
+    out = np.empty((n + 1, 2), dtype=np.float64)
+    if seg.size == 0:  # every waypoint is the same point
+        out[:] = w[0]
+        return out
+    s = np.concatenate(([0.0], np.cumsum(seg)))
+    targets = s[-1] * (np.arange(n + 1, dtype=np.float64) / n)
+    i = np.clip(np.searchsorted(s, targets, side="right") - 1, 0, seg.size - 1)
+    t = np.clip((targets - s[i]) / seg[i], 0.0, 1.0)[:, None]
+    out[:] = (1.0 - t) * w[i] + t * w[i + 1]
+    out[0], out[-1] = w[0], w[-1]
+    return out
+
+
+def _steps_for_spacing(length, spacing):
+    h = _finite_scalar("spacing", spacing)
+    if h <= 0.0:
+        raise InvalidInputError(f"spacing must be > 0, got {h!r}")
+    # The relative slack keeps L/h = 10.000000000000002 (rounding) from adding an 11th interval.
+    count = max(1.0, math.ceil(length / h * (1.0 - 1e-12)))
+    if count >= MAX_POINTS:
+        raise InvalidInputError(
+            f"spacing={h!r} is too small for a path of length {length!r}: it would need "
+            f"{count:.3g} points (limit {MAX_POINTS})"
+        )
+    return int(count)
+
+
+# --- argument checks ----------------------------------------------------------------------------
+
+
+def _numeric_array(name, value):
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError) as exc:
+        raise InvalidDTypeError(f"{name} must be numeric: {exc}") from None
+    if arr.dtype.kind not in "iuf":
+        raise InvalidDTypeError(f"{name} must be a real number array, got dtype {arr.dtype}")
+    return arr.astype(np.float64, copy=False)
+
+
+def _point(name, value):
+    p = _numeric_array(name, value)
+    if p.shape != (2,):
+        raise ShapeError(f"{name} must have shape (2,), got {p.shape}")
+    if not np.isfinite(p).all():
+        raise InvalidInputError(f"{name} must be finite, got {p.tolist()}")
+    return p.copy()
+
+
+def _waypoints(name, value):
+    w = _numeric_array(name, value)
+    if w.ndim != 2 or w.shape[1] != 2:
+        raise ShapeError(f"{name} must have shape (K, 2), got {w.shape}")
+    if w.shape[0] < 2:
+        raise InvalidInputError(f"{name} needs at least two points, got {w.shape[0]}")
+    bad = np.flatnonzero(~np.isfinite(w).all(axis=1))
+    if bad.size:
+        k = int(bad[0])
+        raise InvalidInputError(f"{name} must be finite; row {k} is {w[k].tolist()}")
+    return np.ascontiguousarray(w)
+
+
+def _finite_scalar(name, value):
+    arr = _numeric_array(name, value)
+    if arr.ndim != 0:
+        raise ShapeError(f"{name} must be a scalar, got shape {arr.shape}")
+    x = float(arr)
+    if not math.isfinite(x):
+        raise InvalidInputError(f"{name} must be finite, got {x!r}")
+    return x
+
+
+def _radius(value):
+    r = _finite_scalar("radius", value)
+    if r < 0.0:
+        raise InvalidInputError(f"radius must be >= 0, got {r!r}")
+    return r
+
+
+def _steps(name, value):
+    if isinstance(value, (bool, np.bool_)):
+        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}")
+    try:
+        n = operator.index(value)
+    except TypeError:
+        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}") from None
+    if n < 1:
+        raise InvalidInputError(f"{name} must be an integer >= 1, got {n}")
+    if n + 1 > MAX_POINTS:
+        raise InvalidInputError(f"{name}={n} gives more than {MAX_POINTS} points")
+    return n

@@ -2,10 +2,14 @@
 
 use crate::chain::Vec2;
 
-/// `|v|` without overflow or undue rounding (`hypot` quality).
+/// `|v|`, correct to about one unit in the last place.
+///
+/// `sqrt(x^2 + y^2)` has no cancellation, so it is as accurate as `hypot` for every length an arm
+/// can have (it overflows only beyond 1e154); libm's `hypot` also guards against that overflow
+/// and costs a fifth of a whole solve.
 #[inline]
 pub fn length(v: Vec2) -> f64 {
-    v.x.hypot(v.y)
+    (v.x * v.x + v.y * v.y).sqrt()
 }
 
 /// `v / |v|`, or `None` for the zero vector (a direction that does not exist).

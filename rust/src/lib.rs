@@ -7,6 +7,7 @@
 pub mod batch;
 pub mod chain;
 pub mod error;
+pub mod fastmath;
 pub mod geometry;
 pub mod manipulability;
 pub mod parallel;

@@ -3,7 +3,8 @@
 //! and close the first two links with a circle intersection.
 
 use crate::chain::{Chain, Vec2};
-use crate::geometry::{length, nearer_intersection, unit};
+use crate::fastmath;
+use crate::geometry::{nearer_intersection, unit};
 
 /// A target this close to the workspace (relative to the reach `R_n`) counts as on its boundary:
 /// it is moved onto the boundary and solved, so that an end effector read off a stretched pose
@@ -37,9 +38,14 @@ pub fn reach(chain: &Chain, target: Vec2, toward: Vec2) -> Reach {
     let n = chain.n();
     let (inner, outer) = (chain.inner(n), chain.outer(n));
     let slack = REACH_TOLERANCE * outer;
-    let distance = length(target);
+    // Targets come from users and may be huge: `hypot` here, where `x^2 + y^2` could overflow.
+    let distance = target.x.hypot(target.y);
     let onto = |radius: f64| {
-        let direction = unit(target).or_else(|| unit(toward)).unwrap_or(Vec2::x());
+        let direction = if distance > 0.0 {
+            target / distance
+        } else {
+            unit(toward).unwrap_or(Vec2::x())
+        };
         direction * radius
     };
     if distance > outer {
@@ -130,11 +136,11 @@ fn close(chain: &Chain, second: Vec2, old_first: Vec2) -> Vec2 {
     nearer_intersection(chain.length(1), second, chain.length(2), old_first)
 }
 
-/// Link angles of joint points: `q_i = atan2` of link `i`, radians.
+/// Link angles of joint points: `q_i = atan2` of link `i`, radians in `[-pi, pi]`.
 #[inline]
 pub fn link_angles(points: &[Vec2], q: &mut [f64]) {
     for (angle, pair) in q.iter_mut().zip(points.windows(2)) {
         let link = pair[1] - pair[0];
-        *angle = link.y.atan2(link.x);
+        *angle = fastmath::atan2(link.y, link.x);
     }
 }

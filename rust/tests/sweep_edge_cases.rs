@@ -185,6 +185,17 @@ fn clamping_solves_the_nearest_workspace_point() {
         "unreachable must not write"
     );
 
+    // Huge targets: neither the distance nor the clamp direction may overflow.
+    let diagonal = Vec2::new(1.0, -1.0).normalize();
+    for (far, direction) in [
+        (Vec2::new(2e154, 0.0), Vec2::x()),
+        (diagonal * 1.7e308, diagonal),
+    ] {
+        let (status, new) = solve(&arm, &q0, far, true);
+        assert_eq!(status, Status::Clamped);
+        assert_exact(&arm, &new, direction * 15.0);
+    }
+
     let holed = Chain::new(&[5.0, 1.0, 1.0]).unwrap();
     let (status, new) = solve(&holed, &[0.0, 0.0, 0.0], Vec2::new(0.0, 0.5), true);
     assert_eq!(status, Status::Clamped);

@@ -1,0 +1,260 @@
+"""``planarik plan``: plan one path with one or both seedings and compare them.
+
+Prints the comparison as a markdown table on stdout (status lines go to stderr, so the table can
+be redirected on its own), and optionally writes a figure, an animation and the plans.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+import sys
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+import planarik
+
+from .. import paths
+from ..compare import compare
+from ..errors import InvalidInputError, PlanarikError
+from .batch import (
+    InputFileError,
+    check_finite,
+    fail,
+    float_list,
+    load_array,
+    output_path,
+    positive_int,
+    write_atomically,
+)
+
+DEFAULT_STEPS = 10
+OUT_SUFFIXES = (".csv", ".json", ".npz")
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the ``plan`` subcommand to ``subparsers``."""
+    p = subparsers.add_parser(
+        "plan",
+        help="plan a path and compare the seedings",
+        description=(
+            "Plan an end-effector path from an initial configuration with the 'initial' seeding "
+            "(the paper's), the 'previous' seeding (Sheng et al. 2006) or both, and print a "
+            "markdown table comparing them. The path starts at the end effector of q0, except "
+            "for --waypoints (starts at the first waypoint) and --circle (starts at the point of "
+            "the circle in the direction of the end effector)."
+        ),
+        epilog="Give negative numbers with '=', e.g. --to=-2,5 or --q0=-1.5,0.3,0.2.",
+    )
+    p.add_argument("--lengths", type=float_list, required=True, metavar="L1,L2,...")
+    q0 = p.add_mutually_exclusive_group(required=True)
+    q0.add_argument("--q0-deg", type=float_list, metavar="A1,A2,...", help="link angles, degrees")
+    q0.add_argument("--q0", type=float_list, metavar="A1,A2,...", help="link angles, radians")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--to", type=_numbers(2), metavar="X,Y", help="straight segment to X,Y")
+    src.add_argument("--slope", type=float, metavar="B", help="the paper's line, with --target-x")
+    src.add_argument("--waypoints", metavar="FILE", help="(K, 2) points, .npy/.npz/.csv")
+    src.add_argument("--circle", type=_numbers(3), metavar="CX,CY,R", help="closed circle")
+    p.add_argument("--target-x", type=float, metavar="X", help="last x of the --slope line")
+    p.add_argument(
+        "--steps",
+        type=positive_int,
+        metavar="N",
+        help=f"intervals (N + 1 points; default {DEFAULT_STEPS}); with --waypoints, resample "
+        "at equal arc length (default: use the points as given)",
+    )
+    p.add_argument("--seeding", choices=("initial", "previous", "both"), default="both")
+    p.add_argument("--loops", type=positive_int, default=5, help="loops for drift (closed path)")
+    p.add_argument("--unreachable", choices=("nan", "clamp"), default="nan")
+    p.add_argument("--plot", metavar="FILE", help="figure of the plans and manipulability")
+    p.add_argument("--animate", metavar="FILE", help=".gif or .mp4, one per seeding")
+    p.add_argument("--out", metavar="FILE", help="the plans as .csv, .json or .npz")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    """Run ``planarik plan``; 0 on success, 2 with a one-line message on bad input."""
+    try:
+        return _run(args)
+    except (PlanarikError, ValueError, OSError) as exc:
+        return fail("plan", exc)
+
+
+def _run(args) -> int:
+    if (args.slope is None) != (args.target_x is None):
+        raise InvalidInputError("--slope and --target-x go together")
+    arm = planarik.PlanarArm(args.lengths)
+    flag, q0 = ("--q0-deg", args.q0_deg) if args.q0_deg is not None else ("--q0", args.q0)
+    if len(q0) != arm.n:
+        raise InvalidInputError(f"{flag}: expected {arm.n} angles (one per link), got {len(q0)}")
+    q0 = np.radians(q0) if flag == "--q0-deg" else np.asarray(q0, dtype=np.float64)
+    start = arm.end_effector(q0)
+    outputs = _check_outputs(args)
+    path = _build_path(args, start)
+    seedings = ("initial", "previous") if args.seeding == "both" else (args.seeding,)
+    comparison = compare(arm, q0, path, seedings, args.loops, unreachable=args.unreachable)
+    print(comparison.to_markdown())
+    if args.out:
+        write_atomically(outputs["out"], lambda f: _write_plans(comparison, outputs["out"], f))
+        _note(f"wrote {args.out}")
+    if args.plot:
+        _write_figure(comparison, outputs["plot"])
+        _note(f"wrote {args.plot}")
+    if args.animate:
+        from ..plot import animate
+
+        for seeding, target in _animation_files(outputs["animate"], seedings).items():
+            animate(comparison.plans[seeding], target)
+            _note(f"wrote {target}")
+    return 0
+
+
+def _build_path(args, start):
+    steps = DEFAULT_STEPS if args.steps is None else args.steps
+    if args.to is not None:
+        return paths.segment(start, args.to, steps)
+    if args.slope is not None:
+        return paths.slope_line(start, args.slope, args.target_x, steps)
+    if args.circle is not None:
+        cx, cy, radius = args.circle
+        angle = math.atan2(start[1] - cy, start[0] - cx)
+        return paths.circle((cx, cy), radius, steps, start_angle=angle)
+    points = load_array(args.waypoints, "waypoints", key="waypoints")
+    if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 2:
+        raise InputFileError(
+            f"waypoints file {args.waypoints}: expected shape (K, 2) with K >= 2, "
+            f"got {points.shape}"
+        )
+    check_finite(points, f"waypoints file {args.waypoints}")
+    if args.steps is None:
+        return np.ascontiguousarray(points, dtype=np.float64)
+    return paths.polyline(points, steps=args.steps)
+
+
+def _check_outputs(args):
+    """Check every output name before any work, so a typo costs nothing."""
+    outputs = {}
+    if args.out:
+        outputs["out"] = output_path(args.out, OUT_SUFFIXES)
+    if args.plot:
+        outputs["plot"] = output_path(args.plot, FIGURE_SUFFIXES, "--plot")
+    if args.animate:
+        outputs["animate"] = output_path(args.animate, (".gif", ".mp4"), "--animate")
+        if outputs["animate"].suffix.lower() == ".mp4":
+            from matplotlib import animation
+
+            if not animation.writers.is_available("ffmpeg"):
+                raise PlanarikError("--animate .mp4 needs ffmpeg on PATH; write a .gif instead")
+    return outputs
+
+
+def _animation_files(target, seedings):
+    if len(seedings) == 1:
+        return {seedings[0]: target}
+    return {s: target.with_name(f"{target.stem}_{s}{target.suffix}") for s in seedings}
+
+
+def _write_figure(comparison, target):
+    import matplotlib.pyplot as plt
+
+    from ..plot import plot_comparison, save
+
+    fig = plot_comparison(comparison)
+    try:
+        save(fig, target)
+    finally:
+        plt.close(fig)  # a command line run shows nothing; free the figure
+
+
+# --- --out formats ------------------------------------------------------------------------------
+
+
+def _write_plans(comparison, target, f):
+    suffix = Path(target).suffix.lower()
+    if suffix == ".npz":
+        np.savez(f, **_plan_arrays(comparison))
+    elif suffix == ".json":
+        f.write(json.dumps(_plan_json(comparison), indent=1, allow_nan=False).encode())
+    else:
+        f.write(_plan_csv(comparison).encode())
+
+
+def _plan_arrays(comparison):
+    arrays = {"lengths": comparison.lengths, "q0": comparison.q0, "path": comparison.path}
+    for s, plan in comparison.plans.items():
+        arrays[f"{s}_link_angles"] = plan.link_angles
+        arrays[f"{s}_joint_angles"] = plan.joint_angles
+        arrays[f"{s}_joint_points"] = plan.joint_points
+        arrays[f"{s}_manipulability"] = plan.manipulability
+        arrays[f"{s}_status"] = plan.status
+    return arrays
+
+
+def _plan_json(comparison):
+    plans = {
+        s: {
+            "link_angles": _nan_to_none(plan.link_angles),
+            "joint_angles": _nan_to_none(plan.joint_angles),
+            "manipulability": _nan_to_none(plan.manipulability),
+            "status": np.asarray(plan.status).tolist(),
+        }
+        for s, plan in comparison.plans.items()
+    }
+    summary = {s: _nan_to_none(asdict(row)) for s, row in comparison.summary.items()}
+    return {
+        "lengths": comparison.lengths.tolist(),
+        "q0": comparison.q0.tolist(),
+        "path": comparison.path.tolist(),
+        "closed": comparison.closed,
+        "loops": comparison.loops,
+        "plans": plans,
+        "summary": summary,
+    }
+
+
+def _plan_csv(comparison):
+    n = comparison.lengths.size
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    angles = [f"q{i + 1}" for i in range(n)] + [f"theta{i + 1}" for i in range(n)]
+    writer.writerow(["seeding", "index", "x", "y", "status", "manipulability", *angles])
+    for s, plan in comparison.plans.items():
+        rows = zip(plan.path, plan.status, plan.manipulability, plan.link_angles, plan.joint_angles)
+        for i, (point, status, m, q, theta) in enumerate(rows):
+            numbers = [repr(float(v)) for v in (*point, m, *q, *theta)]
+            writer.writerow([s, i, *numbers[:2], int(status), *numbers[2:]])
+    return buf.getvalue()
+
+
+def _nan_to_none(value):
+    """JSON has no NaN: turn NaN into null inside nested lists, dicts and arrays."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, dict):
+        return {k: _nan_to_none(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_nan_to_none(v) for v in value]
+    if isinstance(value, float) and math.isnan(value):
+        return None
+    return value
+
+
+def _numbers(count):
+    def parse(text):
+        values = float_list(text)
+        if len(values) != count:
+            raise argparse.ArgumentTypeError(f"expected {count} comma-separated numbers")
+        return values
+
+    return parse
+
+
+def _note(message):
+    print(message, file=sys.stderr)

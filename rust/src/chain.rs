@@ -1,6 +1,7 @@
 //! The arm: validated link lengths, forward kinematics and the reach annuli of its joints.
 
 use crate::error::{Error, Result};
+use crate::fastmath;
 use nalgebra::Vector2;
 
 /// A point or vector in the plane.
@@ -104,7 +105,7 @@ impl Chain {
         debug_assert_eq!(points.len(), self.n() + 1);
         points[0] = Vec2::zeros();
         for (i, (&l, &angle)) in self.lengths.iter().zip(q).enumerate() {
-            let (s, c) = angle.sin_cos();
+            let (s, c) = fastmath::sin_cos(angle);
             points[i + 1] = points[i] + Vec2::new(l * c, l * s);
         }
     }

@@ -1,4 +1,5 @@
-//! `atan2` for the sweep's output angles, several times faster than glibc's.
+//! `atan2` and `sin_cos` for the link angles going out of and into the sweep, several times
+//! faster than glibc's, to 2 ulp.
 //!
 //! glibc's `atan2` is correctly rounded, with slow paths that make it a third of a whole solve.
 //! This one uses fdlibm's `atan` polynomial (as in FreeBSD's and musl's libm) after one
@@ -73,4 +74,81 @@ fn odd_series(x: f64) -> f64 {
     let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
     let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
     s1 + s2
+}
+
+/// Cody-Waite split of pi/2 (fdlibm's): `PIO2_1` has 33 bits, so `k * PIO2_1` is exact for the
+/// `|k| < 2^20` used here, and the three parts together carry pi/2 to about 2^-150.
+const PIO2_1: f64 = 1.570_796_326_734_125_6;
+const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+const PIO2_3: f64 = 2.022_266_248_711_166_5e-21;
+
+/// Above this `|x|` the three-part reduction loses digits: libm reduces those.
+const REDUCTION_LIMIT: f64 = 1.0e5;
+
+/// 1.5 * 2^52: adding and subtracting it rounds a double below 2^51 to the nearest integer.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// fdlibm's minimax coefficients of sin and cos on `[-pi/4, pi/4]`.
+const S: [f64; 6] = [
+    -1.666_666_666_666_663_2e-1,
+    8.333_333_333_322_49e-3,
+    -1.984_126_982_985_795e-4,
+    2.755_731_370_707_006_8e-6,
+    -2.505_076_025_340_686_3e-8,
+    1.589_690_995_211_55e-10,
+];
+const C: [f64; 6] = [
+    4.166_666_666_666_660_2e-2,
+    -1.388_888_888_887_411e-3,
+    2.480_158_728_947_673e-5,
+    -2.755_731_435_139_066_3e-7,
+    2.087_572_321_298_175e-9,
+    -1.135_964_755_778_819_5e-11,
+];
+
+/// `(sin x, cos x)`, several times faster than glibc's `sincos` for the link angles of a seed.
+///
+/// Reduce by the nearest multiple `k` of pi/2, evaluate fdlibm's kernels, and pick the quadrant
+/// with selects (no branches, which random angles would mispredict). Accurate to 2 ulp (tested
+/// against libm); `|x| > 1e5`, infinities and NaN go to libm.
+///
+/// ```
+/// let (s, c) = planarik::fastmath::sin_cos(2.0);
+/// assert!((s - 2f64.sin()).abs() < 1e-16 && (c - 2f64.cos()).abs() < 1e-16);
+/// ```
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if !(x.abs() <= REDUCTION_LIMIT) {
+        return x.sin_cos();
+    }
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
+    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+    let (s, c) = (sin_kernel(r), cos_kernel(r));
+    let quadrant = (k as i64) & 3;
+    let (sin, cos) = if quadrant & 1 == 1 { (c, s) } else { (s, c) };
+    let sin = if quadrant & 2 == 2 { -sin } else { sin };
+    let cos = if (quadrant + 1) & 2 == 2 { -cos } else { cos };
+    (sin, cos)
+}
+
+/// sin on `[-pi/4, pi/4]` (fdlibm's `__kernel_sin` without the tail).
+#[inline]
+fn sin_kernel(x: f64) -> f64 {
+    let z = x * x;
+    let w = z * z;
+    let r = S[1] + z * (S[2] + z * S[3]) + z * w * (S[4] + z * S[5]);
+    let v = z * x;
+    x + v * (S[0] + z * r)
+}
+
+/// cos on `[-pi/4, pi/4]` (fdlibm's `__kernel_cos` without the tail): `1 - z/2` is formed so its
+/// rounding error is recovered.
+#[inline]
+fn cos_kernel(x: f64) -> f64 {
+    let z = x * x;
+    let w = z * z;
+    let r = z * (C[0] + z * (C[1] + z * C[2])) + w * w * (C[3] + z * (C[4] + z * C[5]));
+    let hz = 0.5 * z;
+    let one_minus = 1.0 - hz;
+    one_minus + (((1.0 - one_minus) - hz) + z * r)
 }

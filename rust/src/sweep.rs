@@ -38,14 +38,18 @@ pub fn reach(chain: &Chain, target: Vec2, toward: Vec2) -> Reach {
     let n = chain.n();
     let (inner, outer) = (chain.inner(n), chain.outer(n));
     let slack = REACH_TOLERANCE * outer;
-    // Targets come from users and may be huge: `hypot` here, where `x^2 + y^2` could overflow.
-    let distance = target.x.hypot(target.y);
+    // Targets come from users: x^2 + y^2 overflows beyond 1e154 (and loses digits below
+    // 1e-154), so only such targets pay for `hypot` and a scaled direction.
+    let squared = target.norm_squared();
+    let distance = if squared.is_finite() && squared >= f64::MIN_POSITIVE {
+        squared.sqrt()
+    } else {
+        target.x.hypot(target.y)
+    };
     let onto = |radius: f64| {
-        let direction = if distance > 0.0 {
-            target / distance
-        } else {
-            unit(toward).unwrap_or(Vec2::x())
-        };
+        let direction = unit(target / target.amax())
+            .or_else(|| unit(toward))
+            .unwrap_or(Vec2::x());
         direction * radius
     };
     if distance > outer {

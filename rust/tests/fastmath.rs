@@ -74,3 +74,42 @@ fn special_values_follow_libm() {
     assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::INFINITY) == 0.0);
     assert_eq!(atan2(1.0, 1.0), std::f64::consts::FRAC_PI_4);
 }
+
+#[test]
+fn sin_cos_agrees_with_libm_to_two_ulp() {
+    use planarik::fastmath::sin_cos;
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut worst_sin, mut worst_cos) = (0, 0);
+    for i in 0..2_000_000 {
+        // Angles as users give them (a few turns either way), near multiples of pi/2, and large.
+        let x = match i % 4 {
+            0 => (next() * 2.0 - 1.0) * 20.0,
+            1 => (i % 64) as f64 * std::f64::consts::FRAC_PI_2 + (next() - 0.5) * 1e-6,
+            2 => (next() * 2.0 - 1.0) * 1e-3,
+            _ => (next() * 2.0 - 1.0) * 2e5,
+        };
+        let (s, c) = sin_cos(x);
+        worst_sin = worst_sin.max(ulps(s, x.sin()));
+        worst_cos = worst_cos.max(ulps(c, x.cos()));
+    }
+    println!("sin worst {worst_sin} ulp, cos worst {worst_cos} ulp");
+    assert!(
+        worst_sin <= 2 && worst_cos <= 2,
+        "sin {worst_sin} ulp, cos {worst_cos} ulp"
+    );
+}
+
+#[test]
+fn sin_cos_special_values() {
+    use planarik::fastmath::sin_cos;
+    assert_eq!(sin_cos(0.0), (0.0, 1.0));
+    let (s, c) = sin_cos(f64::NAN);
+    assert!(s.is_nan() && c.is_nan());
+    assert!(sin_cos(f64::INFINITY).0.is_nan());
+}

@@ -20,6 +20,7 @@ const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
 const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
 
 /// fdlibm's minimax coefficients of `(x - atan(x)) / x^3` in `x^2`, for `|x| < 7/16`.
+#[allow(clippy::excessive_precision)] // fdlibm's digits, as published
 const AT: [f64; 11] = [
     3.333_333_333_333_293_2e-1,
     -1.999_999_999_987_648_3e-1,
@@ -89,6 +90,7 @@ const REDUCTION_LIMIT: f64 = 1.0e5;
 const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
 /// fdlibm's minimax coefficients of sin and cos on `[-pi/4, pi/4]`.
+#[allow(clippy::excessive_precision)]
 const S: [f64; 6] = [
     -1.666_666_666_666_663_2e-1,
     8.333_333_333_322_49e-3,
@@ -97,6 +99,7 @@ const S: [f64; 6] = [
     -2.505_076_025_340_686_3e-8,
     1.589_690_995_211_55e-10,
 ];
+#[allow(clippy::excessive_precision)]
 const C: [f64; 6] = [
     4.166_666_666_666_660_2e-2,
     -1.388_888_888_887_411e-3,
@@ -118,7 +121,7 @@ const C: [f64; 6] = [
 /// ```
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() <= REDUCTION_LIMIT) {
+    if x.is_nan() || x.abs() > REDUCTION_LIMIT {
         return x.sin_cos();
     }
     let k = (x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;

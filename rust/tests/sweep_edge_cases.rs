@@ -5,7 +5,7 @@ mod common;
 use common::{assert_exact, solve, Rng};
 use planarik::sweep::{link_angles, Status};
 use planarik::{Chain, Vec2};
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, PI};
+use std::f64::consts::{FRAC_PI_3, PI};
 
 fn paper_arm() -> (Chain, Vec<f64>) {
     let q0 = [150.0_f64, 90.0, 80.0, 60.0, 40.0]

@@ -49,9 +49,13 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     if !(large > 0.0 && large.is_finite()) {
         return y.atan2(x);
     }
-    let t = small / large;
-    let reduced = t > TAN_PI_8;
-    let u = if reduced { (t - 1.0) / (t + 1.0) } else { t };
+    // (t - 1) / (t + 1) with t = small / large, in one division.
+    let reduced = small > TAN_PI_8 * large;
+    let u = if reduced {
+        (small - large) / (small + large)
+    } else {
+        small / large
+    };
     let (hi, lo) = if reduced {
         (FRAC_PI_4, PIO4_LO)
     } else {

@@ -19,6 +19,15 @@ pub fn unit(v: Vec2) -> Option<Vec2> {
     (len > 0.0).then(|| v / len)
 }
 
+/// The point at `distance` from `from` on the ray toward `to`, or `None` if `to == from`.
+#[inline]
+pub fn toward(from: Vec2, to: Vec2, distance: f64) -> Option<Vec2> {
+    let offset = to - from;
+    let len = length(offset);
+    // One division for both coordinates: the sweep is bound by its divisions and roots.
+    (len > 0.0).then(|| from + offset * (distance / len))
+}
+
 /// `v` rotated by +90 degrees: the left side of `v`.
 #[inline]
 pub fn left_normal(v: Vec2) -> Vec2 {
@@ -46,10 +55,11 @@ pub fn nearer_intersection(r0: f64, center: Vec2, r1: f64, near: Vec2) -> Vec2 {
     if d == 0.0 {
         return unit(near).unwrap_or(Vec2::x()) * r0;
     }
-    let axis = center / d;
+    let inverse = 1.0 / d;
+    let axis = center * inverse;
     // Distance of the chord from the origin along `axis`; (r0 - r1)(r0 + r1) instead of
     // r0^2 - r1^2 keeps the digits when the radii are close.
-    let along = (0.5 * (d + (r0 - r1) * (r0 + r1) / d)).clamp(-r0, r0);
+    let along = (0.5 * (d + (r0 - r1) * (r0 + r1) * inverse)).clamp(-r0, r0);
     // Near tangency r0^2 - along^2 is a difference of nearly equal numbers: factor it too.
     let half_chord = ((r0 - along) * (r0 + along)).max(0.0).sqrt();
     let side = left_normal(axis);

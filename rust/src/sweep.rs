@@ -4,7 +4,7 @@
 
 use crate::chain::{Chain, Vec2};
 use crate::fastmath;
-use crate::geometry::{nearer_intersection, unit};
+use crate::geometry::{nearer_intersection, toward, unit};
 
 /// A target this close to the workspace (relative to the reach `R_n`) counts as on its boundary:
 /// it is moved onto the boundary and solved, so that an end effector read off a stretched pose
@@ -118,10 +118,9 @@ pub fn solve_points(
 fn place_joint(chain: &Chain, k: usize, next: Vec2, old: Vec2, old_next: Vec2) -> Vec2 {
     let link = chain.length(k + 1);
     // No direction toward the old joint when it sits on the moved neighbour: keep the old link's.
-    let direction = unit(old - next)
-        .or_else(|| unit(old - old_next))
-        .unwrap_or(Vec2::x());
-    let candidate = next + direction * link;
+    let candidate = toward(next, old, link)
+        .or_else(|| toward(next, next + (old - old_next), link))
+        .unwrap_or(next + Vec2::x() * link);
     let squared = candidate.norm_squared();
     let (inner, outer) = (chain.inner(k), chain.outer(k));
     if squared > outer * outer {

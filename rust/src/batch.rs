@@ -7,6 +7,7 @@ use crate::error::{format_index, Error, Result};
 use crate::manipulability::{of_points, Wrt};
 use crate::parallel::{block_rows, for_each_block, Rows};
 use crate::shapes::{plan_inputs, pose_rows, solve_inputs, ArrayRef, PlanInputs};
+use crate::solver::RowSolver;
 use crate::sweep::{link_angles, reach, solve_points, Reach, Status};
 use crate::validate::check_finite;
 
@@ -123,7 +124,6 @@ pub fn solve_batch(
         refuse_unreachable(chain, "targets", targets, |row| vec![row])?;
     }
     let clamp = policy == Unreachable::Clamp;
-    let shared_old = seeds.shared.then(|| points_of(chain, seeds.row(0)));
     let mut out = Solved {
         link_angles: vec![0.0; batch * n],
         status: vec![0; batch],
@@ -132,26 +132,17 @@ pub fn solve_batch(
         Rows::new(&mut out.link_angles, n),
         Rows::new(&mut out.status, 1),
     );
+    // A shared seed has one key, so its joint points are computed once per block and lane.
+    let seed = |row: usize| (if seeds.shared { 0 } else { row }, seeds.row(row));
+    let target = |row: usize| Vec2::new(targets[2 * row], targets[2 * row + 1]);
     for_each_block(threads, buffers, block_rows(n + 1), |first, (q, status)| {
-        let mut old = vec![Vec2::zeros(); n + 1];
-        let mut new = vec![Vec2::zeros(); n + 1];
-        for (r, (q_row, code)) in q
-            .data
-            .chunks_exact_mut(n)
-            .zip(status.data.iter_mut())
-            .enumerate()
-        {
-            let row = first + r;
-            let seed_points = match &shared_old {
-                Some(points) => points.as_slice(),
-                None => {
-                    chain.joint_points(seeds.row(row), &mut old);
-                    &old
-                }
-            };
-            let target = Vec2::new(targets[2 * row], targets[2 * row + 1]);
-            *code = solve_row(chain, seed_points, target, clamp, &mut new, q_row) as u8;
-        }
+        let mut solver = RowSolver::new(chain, clamp);
+        let rows = first..first + status.data.len();
+        solver.run(rows, seed, target, |row, code, points| {
+            let r = row - first;
+            write_angles(code, points, &mut q.data[r * n..(r + 1) * n]);
+            status.data[r] = code as u8;
+        });
     })?;
     Ok(out)
 }
@@ -291,13 +282,6 @@ pub fn forward_kinematics_batch(
     Ok(out)
 }
 
-/// The joint points of link angles `q`.
-fn points_of(chain: &Chain, q: &[f64]) -> Vec<Vec2> {
-    let mut points = vec![Vec2::zeros(); chain.n() + 1];
-    chain.joint_points(q, &mut points);
-    points
-}
-
 /// Solves one target into `new` and writes its link angles (NaN when unreachable).
 #[inline]
 fn solve_row(
@@ -309,12 +293,28 @@ fn solve_row(
     q: &mut [f64],
 ) -> Status {
     let status = solve_points(chain, old, target, clamp, new);
+    write_angles(status, new, q);
+    status
+}
+
+/// The link angles of solved joint points, or NaN for an unreachable target.
+#[inline]
+fn write_angles(status: Status, points: &[Vec2], q: &mut [f64]) {
     if status == Status::Unreachable {
         q.fill(f64::NAN);
     } else {
-        link_angles(new, q);
+        link_angles(points, q);
     }
-    status
+}
+
+/// The manipulability (link angles) of solved joint points, or NaN for an unreachable target.
+#[inline]
+fn measure(status: Status, points: &[Vec2]) -> f64 {
+    if status == Status::Unreachable {
+        f64::NAN
+    } else {
+        of_points(points, Wrt::Link)
+    }
 }
 
 /// Fails on the first unreachable point of the flat `(rows, 2)` array `targets`; `index` turns a
@@ -353,41 +353,27 @@ struct PlanKernel<'a> {
 type PlanBlock<'b> = (Rows<'b, f64>, Rows<'b, f64>, Rows<'b, u8>);
 
 impl PlanKernel<'_> {
-    /// Rows are single path points `first..`; the seed's joint points are recomputed only when
-    /// the block moves on to the next path (and never when all paths share `q0`).
+    /// Rows are single path points `first..`; the seed's joint points are computed once per
+    /// path (once in all when the paths share `q0`).
     fn initial(&self, first: usize, (q, m, status): PlanBlock<'_>) {
         let n = self.chain.n();
-        let mut old = vec![Vec2::zeros(); n + 1];
-        let mut new = vec![Vec2::zeros(); n + 1];
-        let mut seeded_path = None;
-        let rows = q
-            .data
-            .chunks_exact_mut(n)
-            .zip(m.data.iter_mut())
-            .zip(status.data.iter_mut());
-        for (r, ((q_row, m_value), code)) in rows.enumerate() {
-            let (b, point) = ((first + r) / self.points, (first + r) % self.points);
-            let seed_key = if self.q0.shared { 0 } else { b };
-            if seeded_path != Some(seed_key) {
-                self.chain.joint_points(self.q0.row(b), &mut old);
-                seeded_path = Some(seed_key);
-            }
-            let xy = &self.paths.row(b)[2 * point..2 * point + 2];
-            let s = solve_row(
-                self.chain,
-                &old,
-                Vec2::new(xy[0], xy[1]),
-                self.clamp,
-                &mut new,
-                q_row,
-            );
-            *m_value = if s == Status::Unreachable {
-                f64::NAN
-            } else {
-                of_points(&new, Wrt::Link)
-            };
-            *code = s as u8;
-        }
+        let points = self.points;
+        let mut solver = RowSolver::new(self.chain, self.clamp);
+        let seed = |row: usize| {
+            let b = row / points;
+            (if self.q0.shared { 0 } else { b }, self.q0.row(b))
+        };
+        let target = |row: usize| {
+            let xy = &self.paths.row(row / points)[2 * (row % points)..];
+            Vec2::new(xy[0], xy[1])
+        };
+        let rows = first..first + status.data.len();
+        solver.run(rows, seed, target, |row, code, joints| {
+            let r = row - first;
+            write_angles(code, joints, &mut q.data[r * n..(r + 1) * n]);
+            m.data[r] = measure(code, joints);
+            status.data[r] = code as u8;
+        });
     }
 
     /// Rows are whole paths `first..`; each point is seeded from the last solved one.
@@ -411,11 +397,9 @@ impl PlanKernel<'_> {
                 let q_row = &mut q_path[point * n..(point + 1) * n];
                 let s = solve_row(self.chain, &old, target, self.clamp, &mut new, q_row);
                 status_path[point] = s as u8;
-                if s == Status::Unreachable {
-                    m_path[point] = f64::NAN;
-                } else {
-                    m_path[point] = of_points(&new, Wrt::Link);
-                    old.copy_from_slice(&new);
+                m_path[point] = measure(s, &new);
+                if s != Status::Unreachable {
+                    old.copy_from_slice(&new); // an unreachable point is skipped as a seed
                 }
             }
         }

@@ -12,6 +12,7 @@ pub mod geometry;
 pub mod manipulability;
 pub mod parallel;
 pub mod shapes;
+pub mod solver;
 pub mod sweep;
 pub mod validate;
 

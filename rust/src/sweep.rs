@@ -4,7 +4,7 @@
 
 use crate::chain::{Chain, Vec2};
 use crate::fastmath;
-use crate::geometry::{nearer_intersection, toward, unit};
+use crate::geometry::{length, nearer_intersection, toward, unit};
 
 /// A target this close to the workspace (relative to the reach `R_n`) counts as on its boundary:
 /// it is moved onto the boundary and solved, so that an end effector read off a stretched pose
@@ -129,6 +129,75 @@ fn place_joint(chain: &Chain, k: usize, next: Vec2, old: Vec2, old_next: Vec2) -
         nearer_intersection(inner, next, link, old)
     } else {
         candidate
+    }
+}
+
+/// Rows solved together by [`solve_lanes`]: the sweep is a chain of roots and divisions, each
+/// waiting on the last; interleaving independent rows keeps the processor busy meanwhile.
+pub const LANES: usize = 4;
+
+/// [`solve_points`] for `LANES` targets at once, each from its own seed points `old[lane]`.
+///
+/// `new[k][lane]` receives joint point `k` of lane `lane`. Every lane's points are bitwise those
+/// [`solve_points`] gives (the same operations in the same order); an unreachable lane without
+/// `clamp` is solved for its nearest workspace point and reported [`Status::Unreachable`].
+pub fn solve_lanes(
+    chain: &Chain,
+    old: [&[Vec2]; LANES],
+    targets: [Vec2; LANES],
+    clamp: bool,
+    new: &mut [[Vec2; LANES]],
+) -> [Status; LANES] {
+    let n = chain.n();
+    debug_assert!(new.len() == n + 1 && old.iter().all(|o| o.len() == n + 1));
+    let mut status = [Status::Solved; LANES];
+    for lane in 0..LANES {
+        new[n][lane] = match reach(chain, targets[lane], old[lane][n]) {
+            Reach::Inside(goal) => goal,
+            Reach::Outside(nearest) => {
+                status[lane] = if clamp {
+                    Status::Clamped
+                } else {
+                    Status::Unreachable
+                };
+                nearest
+            }
+        };
+    }
+    for k in (2..n).rev() {
+        let link = chain.length(k + 1);
+        let (inner, outer) = (chain.inner(k), chain.outer(k));
+        let mut placed = [Vec2::zeros(); LANES];
+        let mut regular = true;
+        for lane in 0..LANES {
+            // The common case of place_joint, without branches.
+            let next = new[k + 1][lane];
+            let offset = old[lane][k] - next;
+            let len = length(offset);
+            placed[lane] = next + offset * (link / len);
+            let squared = placed[lane].norm_squared();
+            regular &= len > 0.0 && squared <= outer * outer && squared >= inner * inner;
+        }
+        if !regular {
+            for (lane, point) in placed.iter_mut().enumerate() {
+                *point = place_joint(chain, k, new[k + 1][lane], old[lane][k], old[lane][k + 1]);
+            }
+        }
+        new[k] = placed;
+    }
+    for lane in 0..LANES {
+        new[1][lane] = close(chain, new[2][lane], old[lane][1]);
+    }
+    new[0] = [Vec2::zeros(); LANES];
+    status
+}
+
+/// Link angles of lane `lane` of points laid out as by [`solve_lanes`].
+#[inline]
+pub fn lane_link_angles(points: &[[Vec2; LANES]], lane: usize, q: &mut [f64]) {
+    for (angle, pair) in q.iter_mut().zip(points.windows(2)) {
+        let link = pair[1][lane] - pair[0][lane];
+        *angle = fastmath::atan2(link.y, link.x);
     }
 }
 

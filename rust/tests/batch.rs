@@ -170,3 +170,46 @@ fn previous_seeding_skips_an_unreachable_point() {
     assert!(gap.link_angles[3..6].iter().all(|v| v.is_nan()) && gap.manipulability[1].is_nan());
     assert_eq!(&gap.link_angles[6..9], &clean.link_angles[3..6]);
 }
+
+#[test]
+fn rows_solved_in_lanes_match_the_scalar_sweep_bitwise() {
+    use planarik::sweep::{link_angles, solve_points};
+    use planarik::Vec2;
+    let mut rng = Rng(11);
+    for trial in 0..200 {
+        let n = 2 + trial % 9;
+        let mut lengths: Vec<f64> = (0..n).map(|_| rng.range(0.2, 2.0)).collect();
+        if trial % 3 == 0 {
+            lengths[trial % n] *= 6.0; // a hole, so inner-reach corrections happen too
+        }
+        let arm = Chain::new(&lengths).unwrap();
+        let rows = 37; // not a multiple of the lane count: the scalar tail runs as well
+        let seeds: Vec<f64> = (0..rows * n).map(|_| rng.range(-3.2, 3.2)).collect();
+        let targets = random_targets(rows, arm.reach(), trial as u64 + 100);
+        let batch = solve_batch(
+            &arm,
+            ArrayRef::new(&seeds, &[rows, n]),
+            ArrayRef::new(&targets, &[rows, 2]),
+            Unreachable::Clamp,
+            Some(1),
+        )
+        .unwrap();
+        let (mut old, mut new, mut q) = (
+            vec![Vec2::zeros(); n + 1],
+            vec![Vec2::zeros(); n + 1],
+            vec![0.0; n],
+        );
+        for row in 0..rows {
+            arm.joint_points(&seeds[row * n..(row + 1) * n], &mut old);
+            let target = Vec2::new(targets[2 * row], targets[2 * row + 1]);
+            let status = solve_points(&arm, &old, target, true, &mut new);
+            link_angles(&new, &mut q);
+            assert_eq!(batch.status[row], status as u8);
+            let got = &batch.link_angles[row * n..(row + 1) * n];
+            assert!(
+                got.iter().zip(&q).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "row {row}"
+            );
+        }
+    }
+}

@@ -1,0 +1,80 @@
+//! Solving a run of rows, `LANES` at a time: the scratch a block of the batch engine needs, and
+//! the seed points kept between rows that share a seed.
+
+use crate::chain::{Chain, Vec2};
+use crate::sweep::{solve_lanes, solve_points, Status, LANES};
+use std::ops::Range;
+
+/// Per-block scratch: allocated once per block of rows, never per row.
+pub struct RowSolver<'c> {
+    chain: &'c Chain,
+    clamp: bool,
+    /// Seed joint points of each lane, and which seed they belong to.
+    seeds: Vec<Vec<Vec2>>,
+    seed_keys: [Option<usize>; LANES],
+    /// Solved points of a lane group, `[joint][lane]`.
+    lanes: Vec<[Vec2; LANES]>,
+    /// One row's solved points, contiguous.
+    points: Vec<Vec2>,
+}
+
+impl<'c> RowSolver<'c> {
+    /// Scratch for `chain`; `clamp` as in [`solve_points`].
+    pub fn new(chain: &'c Chain, clamp: bool) -> Self {
+        let joints = chain.n() + 1;
+        Self {
+            chain,
+            clamp,
+            seeds: vec![vec![Vec2::zeros(); joints]; LANES],
+            seed_keys: [None; LANES],
+            lanes: vec![[Vec2::zeros(); LANES]; joints],
+            points: vec![Vec2::zeros(); joints],
+        }
+    }
+
+    /// Solves `rows`. `seed(row)` names the row's seed, `(key, link angles)`: rows with the same
+    /// key share a seed, whose joint points are then computed once. `emit(row, status, points)`
+    /// receives each row's joint points (meaningless when the status is unreachable).
+    pub fn run<'s>(
+        &mut self,
+        rows: Range<usize>,
+        seed: impl Fn(usize) -> (usize, &'s [f64]),
+        target: impl Fn(usize) -> Vec2,
+        mut emit: impl FnMut(usize, Status, &[Vec2]),
+    ) {
+        let mut row = rows.start;
+        while row + LANES <= rows.end {
+            for lane in 0..LANES {
+                self.load_seed(lane, seed(row + lane));
+            }
+            let targets = std::array::from_fn(|lane| target(row + lane));
+            let old = std::array::from_fn(|lane| self.seeds[lane].as_slice());
+            let status = solve_lanes(self.chain, old, targets, self.clamp, &mut self.lanes);
+            for (lane, &code) in status.iter().enumerate() {
+                for (point, joint) in self.points.iter_mut().zip(&self.lanes) {
+                    *point = joint[lane];
+                }
+                emit(row + lane, code, &self.points);
+            }
+            row += LANES;
+        }
+        for row in row..rows.end {
+            self.load_seed(0, seed(row));
+            let status = solve_points(
+                self.chain,
+                &self.seeds[0],
+                target(row),
+                self.clamp,
+                &mut self.points,
+            );
+            emit(row, status, &self.points);
+        }
+    }
+
+    fn load_seed(&mut self, lane: usize, (key, angles): (usize, &[f64])) {
+        if self.seed_keys[lane] != Some(key) {
+            self.chain.joint_points(angles, &mut self.seeds[lane]);
+            self.seed_keys[lane] = Some(key);
+        }
+    }
+}

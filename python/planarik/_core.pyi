@@ -34,3 +34,9 @@ def forward_kinematics(
     threads: Optional[int] = None,
 ) -> npt.NDArray[np.float64]: ...
 def reach(lengths: npt.NDArray[np.float64]) -> tuple[float, float]: ...
+def solve_one(
+    lengths: npt.NDArray[np.float64],
+    seed: npt.NDArray[np.float64],
+    target: npt.NDArray[np.float64],
+    unreachable: str = "raise",
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], int]: ...

@@ -12,10 +12,10 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _core
-from ._convert import as_float_array, check_shape
+from ._convert import as_float_array, check_finite, check_option, check_shape
 from .angles import to_joint_angles
-from .batch import STATUS_UNREACHABLE, forward_kinematics, plan_batch, solve_batch
-from .errors import ShapeError, UnreachableTargetError
+from .batch import STATUS_UNREACHABLE, forward_kinematics, plan_batch
+from .errors import ShapeError
 
 
 class Solution(NamedTuple):
@@ -139,20 +139,13 @@ class PlanarArm:
         -------
         Solution
         """
-        target = as_float_array("target", target)
-        seed = as_float_array("seed", seed)
-        check_shape("target", target, (2,))
-        check_shape("seed", seed, (self.n,))
-        policy = "nan" if unreachable == "raise" else unreachable
-        q, status = solve_batch(self._lengths, seed, target.reshape(1, 2), unreachable=policy)
-        code = int(status[0])
-        if code == STATUS_UNREACHABLE:
-            if unreachable == "raise":
-                raise self._unreachable(target)
-            points = np.full((self.n + 1, 2), np.nan)
-        else:
-            points = self.fk(q[0])
-        return Solution(q[0], points, code)
+        q, points, status = _core.solve_one(
+            self._lengths,
+            as_float_array("seed", seed),
+            as_float_array("target", target),
+            check_option("unreachable", unreachable),
+        )
+        return Solution(q, points, status)
 
     def plan(
         self,
@@ -183,6 +176,8 @@ class PlanarArm:
         check_shape("q0", q0, (self.n,))
         if path.ndim != 2 or path.shape[1] != 2:
             raise ShapeError(f"path: expected shape (M, 2), got {path.shape}")
+        check_finite("q0", q0)
+        check_finite("path", path)
         q, m, status = plan_batch(self._lengths, q0, path, seeding=seeding, unreachable=unreachable)
         q, m, status = q[0], m[0], status[0]
         points = np.full((len(path), self.n + 1, 2), np.nan)
@@ -190,14 +185,3 @@ class PlanarArm:
         if solved.any():
             points[solved] = self.fk(q[solved])
         return Plan(self._lengths, path.copy(), q, points, m, status, seeding)
-
-    def _unreachable(self, target: np.ndarray) -> UnreachableTargetError:
-        inner, outer = self._reach
-        distance = float(np.hypot(target[0], target[1]))
-        return UnreachableTargetError(
-            f"target ({target[0]:.6g}, {target[1]:.6g}) at distance {distance:.6g} from the "
-            f"base is outside the workspace annulus [{inner:.6g}, {outer:.6g}]",
-            distance=distance,
-            inner=inner,
-            outer=outer,
-        )

@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _core
-from ._convert import as_float_array
+from ._convert import as_float_array, check_option, check_threads
 
 STATUS_SOLVED = 0
 """Status code: the end effector is on the target."""
@@ -75,8 +75,8 @@ def solve_batch(
         as_float_array("lengths", lengths),
         as_float_array("seeds", seeds),
         as_float_array("targets", targets),
-        unreachable,
-        threads,
+        check_option("unreachable", unreachable),
+        check_threads(threads),
     )
     return SolveBatchResult(q, status)
 
@@ -119,9 +119,9 @@ def plan_batch(
         as_float_array("lengths", lengths),
         as_float_array("q0", q0),
         as_float_array("paths", paths),
-        seeding,
-        unreachable,
-        threads,
+        check_option("seeding", seeding),
+        check_option("unreachable", unreachable),
+        check_threads(threads),
     )
     return PlanBatchResult(q, m, status)
 
@@ -150,7 +150,10 @@ def manipulability(
         ``q.shape[:-1]``; 0 (never NaN) at singular poses.
     """
     values = _core.manipulability(
-        as_float_array("lengths", lengths), as_float_array("q", q), wrt, threads
+        as_float_array("lengths", lengths),
+        as_float_array("q", q),
+        check_option("wrt", wrt),
+        check_threads(threads),
     )
     return values
 
@@ -173,5 +176,5 @@ def forward_kinematics(
         Base first, end effector last.
     """
     return _core.forward_kinematics(
-        as_float_array("lengths", lengths), as_float_array("q", q), threads
+        as_float_array("lengths", lengths), as_float_array("q", q), check_threads(threads)
     )

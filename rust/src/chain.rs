@@ -19,6 +19,8 @@ pub struct Chain {
     outer: Vec<f64>,
     /// `inner[k] = r_k`, with `inner[0] = 0`.
     inner: Vec<f64>,
+    /// `longest[k]`: the (first) longest of links `1..=k`, `longest[0] = 0`.
+    longest: Vec<usize>,
 }
 
 impl Chain {
@@ -48,16 +50,22 @@ impl Chain {
         }
         let mut outer = vec![0.0; lengths.len() + 1];
         let mut inner = vec![0.0; lengths.len() + 1];
-        let mut longest = 0.0_f64;
+        let mut longest = vec![0; lengths.len() + 1];
         for (k, &l) in lengths.iter().enumerate() {
             outer[k + 1] = outer[k] + l;
-            longest = longest.max(l);
-            inner[k + 1] = (2.0 * longest - outer[k + 1]).max(0.0);
+            let previous = longest[k];
+            longest[k + 1] = if k == 0 || l > lengths[previous - 1] {
+                k + 1
+            } else {
+                previous
+            };
+            inner[k + 1] = (2.0 * lengths[longest[k + 1] - 1] - outer[k + 1]).max(0.0);
         }
         Ok(Self {
             lengths: lengths.to_vec(),
             outer,
             inner,
+            longest,
         })
     }
 
@@ -84,6 +92,11 @@ impl Chain {
     /// Inner reach radius `r_k` of joint point `p_k`, `k` in `0..=n`.
     pub fn inner(&self, k: usize) -> f64 {
         self.inner[k]
+    }
+
+    /// The longest of links `1..=k` (the first of equals), `k` in `1..=n`.
+    pub fn longest(&self, k: usize) -> usize {
+        self.longest[k]
     }
 
     /// The total reach `R_n`, the scale of every tolerance.

@@ -27,7 +27,7 @@ pub enum Error {
         value: f64,
     },
     /// A link length is zero or negative.
-    #[error("lengths: entry [{index}] is {value}; every link length must be > 0")]
+    #[error("lengths: entry [{index}] is {}; every link length must be > 0", readable(*value))]
     NonPositiveLength {
         /// The first bad link.
         index: usize,
@@ -52,13 +52,14 @@ pub enum Error {
     },
     /// A target outside the workspace under the `raise` policy.
     #[error(
-        "{arg}: target {index} at distance {distance} from the base is outside the workspace \
-         annulus [{inner}, {outer}]"
+        "{arg}: {}distance {} from the base is outside the workspace annulus [{}, {}]",
+        if index.is_empty() { String::new() } else { format!("entry {index} at ") },
+        readable(*distance), readable(*inner), readable(*outer)
     )]
     Unreachable {
         /// The argument holding the target.
         arg: &'static str,
-        /// Its multi-index, e.g. `[3]` or `[0, 7]`.
+        /// Its multi-index, e.g. `[3]` or `[0, 7]`; empty for a single target.
         index: String,
         /// `|t|`.
         distance: f64,
@@ -74,6 +75,15 @@ pub enum Error {
 
 /// Result with the core's error.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// `x` printed briefly: Rust prints 1e200 with all its 201 digits unless asked for `{:e}`.
+pub(crate) fn readable(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
 
 /// Formats a multi-index as `[i, j]`.
 pub(crate) fn format_index(index: &[usize]) -> String {

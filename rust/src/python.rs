@@ -4,6 +4,7 @@
 use crate::batch::{self, Seeding, Unreachable};
 use crate::manipulability::Wrt;
 use crate::shapes::{check_lengths_shape, ArrayRef};
+use crate::single;
 use crate::validate::check_threads;
 use crate::{Chain, Error};
 use numpy::ndarray::{ArrayD, IxDyn};
@@ -40,7 +41,13 @@ fn chain_of(py: Python<'_>, lengths: &F64Array<'_>) -> PyResult<Chain> {
 
 /// Runs `job` with the GIL released; a core error or a panic becomes a Python exception.
 fn detached<T: Send>(py: Python<'_>, job: impl FnOnce() -> crate::Result<T> + Send) -> PyResult<T> {
-    match py.detach(|| catch_unwind(AssertUnwindSafe(job))) {
+    let outcome = py.detach(|| catch_unwind(AssertUnwindSafe(job)));
+    settle(py, outcome)
+}
+
+/// A core result, or the exception for its error or panic: no panic crosses into Python.
+fn settle<T>(py: Python<'_>, outcome: std::thread::Result<crate::Result<T>>) -> PyResult<T> {
+    match outcome {
         Ok(Ok(value)) => Ok(value),
         Ok(Err(error)) => Err(to_pyerr(py, error)),
         Err(_) => Err(PyRuntimeError::new_err(
@@ -208,6 +215,29 @@ fn forward_kinematics<'py>(
 }
 
 #[pyfunction]
+#[pyo3(signature = (lengths, seed, target, unreachable = "raise"))]
+fn solve_one<'py>(
+    py: Python<'py>,
+    lengths: F64Array<'py>,
+    seed: F64Array<'py>,
+    target: F64Array<'py>,
+    unreachable: &str,
+) -> PyResult<(Out<'py, f64>, Out<'py, f64>, u8)> {
+    let chain = chain_of(py, &lengths)?;
+    let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
+    let (seed, target) = (borrow(py, "seed", &seed)?, borrow(py, "target", &target)?);
+    // Microseconds of work: releasing the GIL would cost more than it frees.
+    let outcome = catch_unwind(|| single::solve_one(&chain, seed, target, policy));
+    let single = settle(py, outcome)?;
+    let n = chain.n();
+    Ok((
+        to_numpy(py, &[n], single.link_angles)?,
+        to_numpy(py, &[n + 1, 2], single.joint_points)?,
+        single.status as u8,
+    ))
+}
+
+#[pyfunction]
 fn reach(py: Python<'_>, lengths: F64Array<'_>) -> PyResult<(f64, f64)> {
     let chain = chain_of(py, &lengths)?;
     let n = chain.n();
@@ -218,7 +248,7 @@ fn reach(py: Python<'_>, lengths: F64Array<'_>) -> PyResult<(f64, f64)> {
 #[pymodule]
 mod _core {
     #[pymodule_export]
-    use super::{forward_kinematics, manipulability, plan_batch, reach, solve_batch};
+    use super::{forward_kinematics, manipulability, plan_batch, reach, solve_batch, solve_one};
 
     use pyo3::prelude::*;
 

@@ -2,7 +2,8 @@
 //! the seed points kept between rows that share a seed.
 
 use crate::chain::{Chain, Vec2};
-use crate::sweep::{solve_lanes, solve_points, Status, LANES};
+use crate::lanes::{solve_lanes, LANES};
+use crate::sweep::{solve_points, Status};
 use std::ops::Range;
 
 /// Per-block scratch: allocated once per block of rows, never per row.
@@ -47,14 +48,26 @@ impl<'c> RowSolver<'c> {
             for lane in 0..LANES {
                 self.load_seed(lane, seed(row + lane));
             }
-            let targets = std::array::from_fn(|lane| target(row + lane));
+            let targets: [Vec2; LANES] = std::array::from_fn(|lane| target(row + lane));
             let old = std::array::from_fn(|lane| self.seeds[lane].as_slice());
-            let status = solve_lanes(self.chain, old, targets, self.clamp, &mut self.lanes);
-            for (lane, &code) in status.iter().enumerate() {
-                for (point, joint) in self.points.iter_mut().zip(&self.lanes) {
-                    *point = joint[lane];
-                }
-                emit(row + lane, code, &self.points);
+            let regular = solve_lanes(self.chain, old, targets, &mut self.lanes);
+            for (lane, &done) in regular.iter().enumerate() {
+                let status = if done {
+                    for (point, joint) in self.points.iter_mut().zip(&self.lanes) {
+                        *point = joint[lane];
+                    }
+                    Status::Solved
+                } else {
+                    let seed = &self.seeds[lane];
+                    solve_points(
+                        self.chain,
+                        seed,
+                        targets[lane],
+                        self.clamp,
+                        &mut self.points,
+                    )
+                };
+                emit(row + lane, status, &self.points);
             }
             row += LANES;
         }

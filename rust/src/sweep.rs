@@ -4,7 +4,7 @@
 
 use crate::chain::{Chain, Vec2};
 use crate::fastmath;
-use crate::geometry::{length, nearer_intersection, toward, unit};
+use crate::geometry::{nearer_intersection, toward, unit};
 
 /// A target this close to the workspace (relative to the reach `R_n`) counts as on its boundary:
 /// it is moved onto the boundary and solved, so that an end effector read off a stretched pose
@@ -105,106 +105,112 @@ pub fn solve_points(
         Reach::Outside(_) => return Status::Unreachable,
     };
     new[n] = goal;
-    for k in (2..n).rev() {
-        new[k] = place_joint(chain, k, new[k + 1], old[k], old[k + 1]);
+    match boundary(chain, n, goal) {
+        Some(side) => fold(chain, n, side, new),
+        None => sweep_from(chain, n - 1, old, new),
     }
-    new[1] = close(chain, new[2], old[1]);
-    new[0] = Vec2::zeros();
     status
 }
 
-/// Joint point `k` given the already placed joint `k + 1` (paper steps 1-5 and 9).
+/// Which reach circle of joint `k` a point is on (or beyond).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Boundary {
+    /// `|p| >= R_k`: links `1..=k` stretched.
+    Outer,
+    /// `|p| <= r_k` with `r_k > 0`: the longest link out, the others folded back.
+    Inner,
+}
+
+/// Whether joint `k` at `p` is on a boundary of its annulus.
 #[inline]
-fn place_joint(chain: &Chain, k: usize, next: Vec2, old: Vec2, old_next: Vec2) -> Vec2 {
+pub fn boundary(chain: &Chain, k: usize, p: Vec2) -> Option<Boundary> {
+    let squared = p.norm_squared();
+    let (inner, outer) = (chain.inner(k), chain.outer(k));
+    if squared >= outer * outer {
+        Some(Boundary::Outer)
+    } else if inner > 0.0 && squared <= inner * inner {
+        Some(Boundary::Inner)
+    } else {
+        None
+    }
+}
+
+/// Places joints `top` down to 1, given joints `top + 1..=n` in `new`.
+pub(crate) fn sweep_from(chain: &Chain, top: usize, old: &[Vec2], new: &mut [Vec2]) {
+    for k in (2..=top).rev() {
+        let (point, side) = place_joint(chain, k, new[k + 1], old[k], old[k + 1]);
+        new[k] = point;
+        if let Some(side) = side {
+            fold(chain, k, side, new);
+            return;
+        }
+    }
+    new[1] = close(chain, new[2], old[1]);
+    new[0] = Vec2::zeros();
+}
+
+/// Joint point `k` given the already placed joint `k + 1` (paper steps 1-5 and 9), and the
+/// boundary it was put on, if any.
+#[inline]
+fn place_joint(
+    chain: &Chain,
+    k: usize,
+    next: Vec2,
+    old: Vec2,
+    old_next: Vec2,
+) -> (Vec2, Option<Boundary>) {
     let link = chain.length(k + 1);
     // No direction toward the old joint when it sits on the moved neighbour: keep the old link's.
     let candidate = toward(next, old, link)
         .or_else(|| toward(next, next + (old - old_next), link))
         .unwrap_or(next + Vec2::x() * link);
-    let squared = candidate.norm_squared();
-    let (inner, outer) = (chain.inner(k), chain.outer(k));
-    if squared > outer * outer {
-        nearer_intersection(outer, next, link, old)
-    } else if squared < inner * inner {
-        nearer_intersection(inner, next, link, old)
-    } else {
-        candidate
+    match boundary(chain, k, candidate) {
+        None => (candidate, None),
+        Some(Boundary::Outer) => (
+            nearer_intersection(chain.outer(k), next, link, old),
+            Some(Boundary::Outer),
+        ),
+        Some(Boundary::Inner) => (
+            nearer_intersection(chain.inner(k), next, link, old),
+            Some(Boundary::Inner),
+        ),
     }
 }
 
-/// Rows solved together by [`solve_lanes`]: the sweep is a chain of roots and divisions, each
-/// waiting on the last; interleaving independent rows keeps the processor busy meanwhile.
-pub const LANES: usize = 4;
-
-/// [`solve_points`] for `LANES` targets at once, each from its own seed points `old[lane]`.
+/// Joints `0..k` once joint `k` is on a boundary, where the pose of links `1..=k` is unique.
 ///
-/// `new[k][lane]` receives joint point `k` of lane `lane`. Every lane's points are bitwise those
-/// [`solve_points`] gives (the same operations in the same order); an unreachable lane without
-/// `clamp` is solved for its nearest workspace point and reported [`Status::Unreachable`].
-pub fn solve_lanes(
-    chain: &Chain,
-    old: [&[Vec2]; LANES],
-    targets: [Vec2; LANES],
-    clamp: bool,
-    new: &mut [[Vec2; LANES]],
-) -> [Status; LANES] {
-    let n = chain.n();
-    debug_assert!(new.len() == n + 1 && old.iter().all(|o| o.len() == n + 1));
-    let mut status = [Status::Solved; LANES];
-    for lane in 0..LANES {
-        new[n][lane] = match reach(chain, targets[lane], old[lane][n]) {
-            Reach::Inside(goal) => goal,
-            Reach::Outside(nearest) => {
-                status[lane] = if clamp {
-                    Status::Clamped
-                } else {
-                    Status::Unreachable
-                };
-                nearest
-            }
-        };
-    }
-    for k in (2..n).rev() {
-        let link = chain.length(k + 1);
-        let (inner, outer) = (chain.inner(k), chain.outer(k));
-        let mut placed = [Vec2::zeros(); LANES];
-        let mut regular = true;
-        for lane in 0..LANES {
-            // The common case of place_joint, without branches.
-            let next = new[k + 1][lane];
-            let offset = old[lane][k] - next;
-            let len = length(offset);
-            placed[lane] = next + offset * (link / len);
-            let squared = placed[lane].norm_squared();
-            regular &= len > 0.0 && squared <= outer * outer && squared >= inner * inner;
-        }
-        if !regular {
-            for (lane, point) in placed.iter_mut().enumerate() {
-                *point = place_joint(chain, k, new[k + 1][lane], old[lane][k], old[lane][k + 1]);
-            }
-        }
-        new[k] = placed;
-    }
-    for lane in 0..LANES {
-        new[1][lane] = close(chain, new[2][lane], old[lane][1]);
-    }
-    new[0] = [Vec2::zeros(); LANES];
-    status
-}
-
-/// Link angles of lane `lane` of points laid out as by [`solve_lanes`].
+/// The sweep would find the same pose through tangent circle intersections, each turning one
+/// rounding into an error near `sqrt(eps)`; writing the unique pose down directly keeps every
+/// link to its length to rounding.
 #[inline]
-pub fn lane_link_angles(points: &[[Vec2; LANES]], lane: usize, q: &mut [f64]) {
-    for (angle, pair) in q.iter_mut().zip(points.windows(2)) {
-        let link = pair[1][lane] - pair[0][lane];
-        *angle = fastmath::atan2(link.y, link.x);
+fn fold(chain: &Chain, k: usize, side: Boundary, new: &mut [Vec2]) {
+    let direction = unit(new[k]).unwrap_or(Vec2::x());
+    new[0] = Vec2::zeros();
+    match side {
+        Boundary::Outer => {
+            for (j, point) in new.iter_mut().enumerate().take(k).skip(1) {
+                *point = direction * chain.outer(j);
+            }
+        }
+        Boundary::Inner => {
+            let longest = chain.longest(k);
+            let mut along = 0.0;
+            for (j, point) in new.iter_mut().enumerate().take(k).skip(1) {
+                along += if j == longest {
+                    chain.length(j)
+                } else {
+                    -chain.length(j)
+                };
+                *point = direction * along;
+            }
+        }
     }
 }
 
 /// Joint point 1: circle(0, `l_1`) meets circle(`p_2`, `l_2`) nearer the old joint (steps 6-8).
 /// `p_2 = 0` (only when `l_1 = l_2`) keeps the old joint's direction.
 #[inline]
-fn close(chain: &Chain, second: Vec2, old_first: Vec2) -> Vec2 {
+pub(crate) fn close(chain: &Chain, second: Vec2, old_first: Vec2) -> Vec2 {
     nearer_intersection(chain.length(1), second, chain.length(2), old_first)
 }
 

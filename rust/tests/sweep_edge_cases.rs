@@ -69,7 +69,7 @@ fn tangent_closure_on_the_outer_boundary_stretches_the_arm() {
         let mut q = [0.0; 5];
         link_angles(&new, &mut q);
         for a in q {
-            assert!((a - angle).abs() < 1e-7, "link angle {a} vs {angle}");
+            assert!((a - angle).abs() < 1e-14, "link angle {a} vs {angle}");
         }
     }
 }
@@ -93,7 +93,11 @@ fn dominant_link_makes_a_hole_and_its_inner_boundary_is_reachable() {
     assert_eq!(status, Status::Solved);
     assert_exact(&arm, &new, on_hole);
     // The only pose: link 1 toward the target, the other three folded straight back.
-    assert!((new[1] - Vec2::new(0.0, 5.0)).norm() < 1e-7, "{:?}", new[1]);
+    assert!(
+        (new[1] - Vec2::new(0.0, 5.0)).norm() < 1e-14,
+        "{:?}",
+        new[1]
+    );
     let (inside, _) = solve(&arm, &seed, Vec2::new(0.0, 1.0), false);
     assert_eq!(inside, Status::Unreachable);
 }

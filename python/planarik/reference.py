@@ -1,0 +1,402 @@
+"""Independent references for the geometric sweep (DESIGN.md sections 2-5).
+
+Two implementations that share no code with the Rust core: a NumPy one vectorised over targets
+(a Python loop over links, arrays of shape ``(b,)`` inside) and a plain per-target loop using
+``math`` only. Tests check the core against them and benchmarks measure the core beside them.
+
+Both evaluate the same formulas in the same order. They differ only in ``math.hypot``
+(correctly rounded) against ``np.hypot`` (libm, like Rust's ``f64::hypot``) and in the last bit of
+``atan2``. Once a joint is put on a reach circle the remaining joints follow by tangent circle
+intersections, where ``h = sqrt((r - a)(r + a))`` turns a one-ulp difference into ~1e-8: on such
+rows (~0.5% of uniform reachable targets, every clamped one) the two agree to ~1e-6 rad, on all
+others to ~1e-15. Any implementation with other roundings (the Rust core's included) differs
+from these references the same way. Set :data:`_hypot` to a libm hypot to make
+:func:`sweep_python` follow ``sweep_numpy`` exactly.
+
+Conventions: link angles ``q`` (absolute, from the x-axis), joint points
+``p_i = p_{i-1} + l_i (cos q_i, sin q_i)``, statuses 0 solved, 1 clamped, 2 unreachable.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["annuli", "manipulability_numpy", "plan_numpy", "sweep_numpy", "sweep_python"]
+
+SOLVED, CLAMPED, UNREACHABLE = 0, 1, 2
+#: Targets this far (relative to R_n) outside the annulus still count as reachable.
+REACH_TOL = 1e-12
+#: The scalar hypot of :func:`sweep_python` (tests swap in NumPy's to compare bit for bit).
+_hypot = math.hypot
+#: Rows per NumPy chunk are chosen so one chunk's joint arrays stay cache-sized.
+_CHUNK_ELEMS = 1 << 18
+
+
+def _lengths(lengths) -> np.ndarray:
+    """Validate link lengths; return them as a float64 ``(n,)`` array."""
+    lengths = np.asarray(lengths, dtype=np.float64)
+    if lengths.ndim != 1 or lengths.size < 2:
+        raise ValueError(f"lengths: expected shape (n,) with n >= 2, got {lengths.shape}")
+    bad = np.flatnonzero(~np.isfinite(lengths) | (lengths <= 0))
+    if bad.size:
+        raise ValueError(f"lengths: must be finite and > 0, bad index {bad[0]}")
+    return lengths
+
+
+def _policy(unreachable: str) -> str:
+    if unreachable not in ("nan", "clamp"):
+        raise ValueError(f"unreachable: expected 'nan' or 'clamp', got {unreachable!r}")
+    return unreachable
+
+
+def annuli(lengths) -> tuple[np.ndarray, np.ndarray]:
+    """Reach annuli of the partial chains.
+
+    Returns
+    -------
+    outer, inner : (n,) float64
+        ``R_k = l_1 + ... + l_k`` and ``r_k = max(0, 2 max(l_1..l_k) - R_k)``.
+    """
+    lengths = _lengths(lengths)
+    outer = np.cumsum(lengths)
+    inner = np.maximum(0.0, 2.0 * np.maximum.accumulate(lengths) - outer)
+    return outer, inner
+
+
+def _intersect(r1, cx, cy, r2, ox, oy):
+    """Intersection of circle(0, r1) and circle(c, r2) nearer to the old joint ``o``.
+
+    All arguments broadcast to ``(b,)``. Returns the point ``(x, y)``. The '+' candidate (counter-
+    clockwise of the ray 0 -> c) wins exact ties; ``c == 0`` keeps the old joint's direction.
+    """
+    d = np.hypot(cx, cy)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = (d * d + r1 * r1 - r2 * r2) / (2.0 * d)
+        # (r - a)(r + a) rather than r^2 - a^2: near tangency this is the only accurate form.
+        h = np.sqrt(np.maximum((r1 - a) * (r1 + a), 0.0))
+        ux, uy = cx / d, cy / d
+    px, py = a * ux - h * uy, a * uy + h * ux
+    mx, my = a * ux + h * uy, a * uy - h * ux
+    dp = (px - ox) * (px - ox) + (py - oy) * (py - oy)
+    dm = (mx - ox) * (mx - ox) + (my - oy) * (my - oy)
+    plus = dp <= dm
+    x, y = np.where(plus, px, mx), np.where(plus, py, my)
+    centred = d == 0
+    if np.any(centred):
+        x, y = _along(np.broadcast_to(r1, d.shape), ox, oy, centred, x, y)
+    return x, y
+
+
+def _along(radius, dx, dy, mask, x, y):
+    """Where ``mask``: the point at ``radius`` in direction ``(dx, dy)`` (+x if that is 0)."""
+    dx, dy = np.broadcast_to(dx, mask.shape)[mask], np.broadcast_to(dy, mask.shape)[mask]
+    norm = np.hypot(dx, dy)
+    zero = norm == 0
+    norm[zero], dx[zero], dy[zero] = 1.0, 1.0, 0.0
+    x, y = x.copy(), y.copy()
+    x[mask] = radius[mask] * (dx / norm)
+    y[mask] = radius[mask] * (dy / norm)
+    return x, y
+
+
+def _sweep_chunk(lengths, outer, inner, seeds, tx, ty):
+    """Sweep one chunk. ``seeds`` is ``(b, n)`` or ``(1, n)``; targets ``(b,)``; returns ``(n, b)``.
+
+    Arrays are kept link-major (``(n+1, b)``) so every step of the loop over links reads
+    contiguous rows.
+    """
+    n = lengths.size
+    old = np.zeros((2, n + 1, seeds.shape[0]))
+    qt = seeds.T
+    old[0, 1:] = np.cumsum(lengths[:, None] * np.cos(qt), axis=0)
+    old[1, 1:] = np.cumsum(lengths[:, None] * np.sin(qt), axis=0)
+    ox, oy = old
+    out = np.empty((n, tx.size))
+    cx, cy = tx, ty  # new_{k+1}, starting from new_n = t
+    for k in range(n - 1, 1, -1):  # joint k (1-based); link k+1 is lengths[k]
+        step = lengths[k]
+        dx, dy = ox[k] - cx, oy[k] - cy
+        dist = np.hypot(dx, dy)
+        flat = dist == 0
+        if np.any(flat):  # no direction: keep the old link's direction old_k - old_{k+1}
+            fx = np.broadcast_to(ox[k] - ox[k + 1], flat.shape)
+            fy = np.broadcast_to(oy[k] - oy[k + 1], flat.shape)
+            dx, dy = np.where(flat, fx, dx), np.where(flat, fy, dy)
+            dist = np.where(flat, np.hypot(dx, dy), dist)
+        nx, ny = cx + step * (dx / dist), cy + step * (dy / dist)
+        rho = np.hypot(nx, ny)
+        bad = np.flatnonzero((rho > outer[k - 1]) | (rho < inner[k - 1]))
+        if bad.size:
+            radius = np.where(rho[bad] > outer[k - 1], outer[k - 1], inner[k - 1])
+            okx = np.broadcast_to(ox[k], cx.shape)[bad]
+            oky = np.broadcast_to(oy[k], cx.shape)[bad]
+            nx[bad], ny[bad] = _intersect(radius, cx[bad], cy[bad], step, okx, oky)
+        out[k] = np.arctan2(cy - ny, cx - nx)
+        cx, cy = nx, ny
+    x1, y1 = _intersect(lengths[0], cx, cy, lengths[1], ox[1], oy[1])
+    out[1] = np.arctan2(cy - y1, cx - x1)
+    out[0] = np.arctan2(y1, x1)
+    return out
+
+
+def _prepare_targets(lengths, outer, inner, seeds, targets, unreachable):
+    """Statuses and the targets actually swept (unreachable ones clamped, whatever the policy)."""
+    tx, ty = targets[:, 0].copy(), targets[:, 1].copy()
+    rho = np.hypot(tx, ty)
+    tol = REACH_TOL * outer[-1]
+    far, near = rho > outer[-1] + tol, rho < inner[-1] - tol
+    status = np.where(far | near, CLAMPED if unreachable == "clamp" else UNREACHABLE, SOLVED)
+    status = status.astype(np.uint8)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(far, outer[-1], inner[-1]) / rho
+    move = (far | near) & (rho > 0)
+    tx[move] *= scale[move]
+    ty[move] *= scale[move]
+    zero = (far | near) & (rho == 0)
+    if np.any(zero):  # t == 0: the seed end-effector direction, or +x
+        ex, ey = _end_effector(lengths, seeds[zero] if seeds.shape[0] > 1 else seeds)
+        rad = np.full(zero.shape, inner[-1])
+        tx, ty = _along(rad, _spread(ex, zero), _spread(ey, zero), zero, tx, ty)
+    return tx, ty, status
+
+
+def _end_effector(lengths, seeds):
+    """End effector of ``(b, n)`` seeds by the same left-to-right sum as the sweep's FK."""
+    ex = np.cumsum(lengths * np.cos(seeds), axis=1)[:, -1]
+    ey = np.cumsum(lengths * np.sin(seeds), axis=1)[:, -1]
+    return ex, ey
+
+
+def _spread(values, mask):
+    """Scatter ``values`` (one per True of ``mask``, or one for all) into a mask-shaped array."""
+    full = np.zeros(mask.shape)
+    full[mask] = values
+    return full
+
+
+def sweep_numpy(lengths, seeds, targets, unreachable="nan"):
+    """Solve many targets with the geometric sweep, vectorised over targets.
+
+    Parameters
+    ----------
+    lengths : (n,) float64
+        Link lengths, ``n >= 2``, all ``> 0``.
+    seeds : (n,) or (B, n) float64
+        Seed link angles: one for all targets, or one per target.
+    targets : (B, 2) float64
+        End-effector targets.
+    unreachable : {"nan", "clamp"}
+        ``"nan"``: NaN row, status 2; ``"clamp"``: solve for the nearest workspace point, status 1.
+
+    Returns
+    -------
+    link_angles : (B, n) float64
+    status : (B,) uint8
+    """
+    lengths = _lengths(lengths)
+    unreachable = _policy(unreachable)
+    n = lengths.size
+    targets = np.asarray(targets, dtype=np.float64)
+    seeds = np.asarray(seeds, dtype=np.float64)
+    if targets.ndim != 2 or targets.shape[1] != 2:
+        raise ValueError(f"targets: expected shape (B, 2), got {targets.shape}")
+    batch = targets.shape[0]
+    if seeds.shape not in ((n,), (batch, n)):
+        raise ValueError(f"seeds: expected shape ({n},) or ({batch}, {n}), got {seeds.shape}")
+    seeds = seeds.reshape(-1, n)
+    outer, inner = annuli(lengths)
+    link_angles = np.empty((batch, n))
+    status = np.empty(batch, dtype=np.uint8)
+    rows = max(256, _CHUNK_ELEMS // (n + 1))
+    for lo in range(0, batch, rows):
+        sl = slice(lo, min(lo + rows, batch))
+        chunk_seeds = seeds if seeds.shape[0] == 1 else seeds[sl]
+        tx, ty, st = _prepare_targets(lengths, outer, inner, chunk_seeds, targets[sl], unreachable)
+        link_angles[sl] = _sweep_chunk(lengths, outer, inner, chunk_seeds, tx, ty).T
+        status[sl] = st
+    link_angles[status == UNREACHABLE] = np.nan
+    return link_angles, status
+
+
+def _intersect_py(r1, cx, cy, r2, ox, oy):
+    """Scalar twin of :func:`_intersect`, same operations in the same order."""
+    d = _hypot(cx, cy)
+    if d == 0:
+        return _along_py(r1, ox, oy)
+    a = (d * d + r1 * r1 - r2 * r2) / (2.0 * d)
+    h = math.sqrt(max((r1 - a) * (r1 + a), 0.0))
+    ux, uy = cx / d, cy / d
+    px, py = a * ux - h * uy, a * uy + h * ux
+    mx, my = a * ux + h * uy, a * uy - h * ux
+    dp = (px - ox) * (px - ox) + (py - oy) * (py - oy)
+    dm = (mx - ox) * (mx - ox) + (my - oy) * (my - oy)
+    return (px, py) if dp <= dm else (mx, my)
+
+
+def _along_py(radius, dx, dy):
+    """The point at ``radius`` in direction ``(dx, dy)``, or on +x if that direction is 0."""
+    norm = _hypot(dx, dy)
+    if norm == 0:
+        return radius * 1.0, 0.0
+    return radius * (dx / norm), radius * (dy / norm)
+
+
+def sweep_python(lengths, seed, target, unreachable="nan"):
+    """Solve one target with the geometric sweep: a plain loop using ``math`` only.
+
+    Parameters
+    ----------
+    lengths : (n,) sequence of float
+    seed : (n,) sequence of float
+        Seed link angles.
+    target : (2,) sequence of float
+    unreachable : {"nan", "clamp"}
+
+    Returns
+    -------
+    link_angles : list of n floats
+        NaN for an unreachable target under ``"nan"``.
+    status : int
+        0 solved, 1 clamped, 2 unreachable.
+    """
+    hypot = _hypot
+    lengths = [float(v) for v in _lengths(lengths)]
+    clamp = _policy(unreachable) == "clamp"
+    n = len(lengths)
+    seed = [float(v) for v in seed]
+    if len(seed) != n:
+        raise ValueError(f"seed: expected shape ({n},), got ({len(seed)},)")
+    outer, inner, total, longest = [], [], 0.0, 0.0
+    for length in lengths:
+        total, longest = total + length, max(longest, length)
+        outer.append(total)
+        inner.append(max(0.0, 2.0 * longest - total))
+    ox, oy = [0.0], [0.0]
+    for length, angle in zip(lengths, seed):
+        ox.append(ox[-1] + length * math.cos(angle))
+        oy.append(oy[-1] + length * math.sin(angle))
+    cx, cy = float(target[0]), float(target[1])
+    rho = hypot(cx, cy)
+    tol = REACH_TOL * outer[-1]
+    far, near = rho > outer[-1] + tol, rho < inner[-1] - tol
+    status = SOLVED
+    if far or near:
+        if not clamp:
+            return [math.nan] * n, UNREACHABLE
+        status, bound = CLAMPED, outer[-1] if far else inner[-1]
+        if rho > 0:
+            scale = bound / rho
+            cx, cy = cx * scale, cy * scale
+        else:
+            cx, cy = _along_py(bound, ox[n], oy[n])
+    out = [0.0] * n
+    for k in range(n - 1, 1, -1):
+        step = lengths[k]
+        dx, dy = ox[k] - cx, oy[k] - cy
+        dist = hypot(dx, dy)
+        if dist == 0:
+            dx, dy = ox[k] - ox[k + 1], oy[k] - oy[k + 1]
+            dist = hypot(dx, dy)
+        nx, ny = cx + step * (dx / dist), cy + step * (dy / dist)
+        rho = hypot(nx, ny)
+        if rho > outer[k - 1] or rho < inner[k - 1]:
+            radius = outer[k - 1] if rho > outer[k - 1] else inner[k - 1]
+            nx, ny = _intersect_py(radius, cx, cy, step, ox[k], oy[k])
+        out[k] = math.atan2(cy - ny, cx - nx)
+        cx, cy = nx, ny
+    x1, y1 = _intersect_py(lengths[0], cx, cy, lengths[1], ox[1], oy[1])
+    out[1] = math.atan2(cy - y1, cx - x1)
+    out[0] = math.atan2(y1, x1)
+    return out, status
+
+
+def manipulability_numpy(lengths, q, wrt="link"):
+    """Yoshikawa manipulability ``sqrt(det(J J^T))`` of the end-effector position.
+
+    Computed by Gram-Schmidt on the two rows of ``J``: ``m = |a| |b - (e.b) e|`` with
+    ``e = a / |a|``. Unlike ``sqrt(|a|^2 |b|^2 - (a.b)^2)`` it keeps ~1e-14 absolute accuracy
+    near singular poses and is never NaN for finite input.
+
+    Parameters
+    ----------
+    lengths : (n,) float64
+    q : (..., n) float64
+        Link angles.
+    wrt : {"link", "joint"}
+        ``"link"``: column i of J is ``l_i (-sin q_i, cos q_i)`` (the paper); ``"joint"``:
+        column k is the sum of link columns ``k..n`` (derivatives in joint angles).
+
+    Returns
+    -------
+    m : (...) float64
+    """
+    lengths = _lengths(lengths)
+    q = np.asarray(q, dtype=np.float64)
+    if q.ndim == 0 or q.shape[-1] != lengths.size:
+        raise ValueError(f"q: expected shape (..., {lengths.size}), got {q.shape}")
+    # Rows of J up to sign (the sign does not change det(J J^T)).
+    a, b = lengths * np.sin(q), lengths * np.cos(q)
+    if wrt == "joint":
+        a = np.cumsum(a[..., ::-1], axis=-1)[..., ::-1]
+        b = np.cumsum(b[..., ::-1], axis=-1)[..., ::-1]
+    elif wrt != "link":
+        raise ValueError(f"wrt: expected 'link' or 'joint', got {wrt!r}")
+    norm_a = np.sqrt(np.sum(a * a, axis=-1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = np.where(norm_a[..., None] > 0, a / norm_a[..., None], 0.0)
+    perp = b - np.sum(e * b, axis=-1)[..., None] * e
+    return norm_a * np.sqrt(np.sum(perp * perp, axis=-1))
+
+
+def plan_numpy(lengths, q0, paths, seeding="initial", unreachable="nan"):
+    """Solve end-effector paths point by point.
+
+    Parameters
+    ----------
+    lengths : (n,) float64
+    q0 : (n,) or (B, n) float64
+        Initial link angles, shared or one per path.
+    paths : (M, 2) or (B, M, 2) float64
+        Path points, shared or one path per batch row.
+    seeding : {"initial", "previous"}
+        ``"initial"``: every point from ``q0`` (the paper); ``"previous"``: each point from the
+        last solved point (Sheng et al. 2006); an unreachable point (status 2) is skipped.
+    unreachable : {"nan", "clamp"}
+
+    Returns
+    -------
+    link_angles : (B, M, n) float64
+        ``B = 1`` when neither ``q0`` nor ``paths`` has a batch axis.
+    manipulability : (B, M) float64
+        ``wrt="link"``; NaN where the point is unreachable.
+    status : (B, M) uint8
+    """
+    lengths = _lengths(lengths)
+    n = lengths.size
+    q0, paths = np.asarray(q0, dtype=np.float64), np.asarray(paths, dtype=np.float64)
+    if q0.shape[-1:] != (n,) or q0.ndim > 2:
+        raise ValueError(f"q0: expected shape ({n},) or (B, {n}), got {q0.shape}")
+    if paths.ndim not in (2, 3) or paths.shape[-1] != 2:
+        raise ValueError(f"paths: expected shape (M, 2) or (B, M, 2), got {paths.shape}")
+    shared_seed = q0.ndim == 1
+    q0, paths = q0.reshape(-1, n), paths.reshape(-1, *paths.shape[-2:])
+    batch, points = max(q0.shape[0], paths.shape[0]), paths.shape[1]
+    if {q0.shape[0], paths.shape[0]} - {1, batch}:
+        raise ValueError(f"q0 and paths: batch sizes {q0.shape[0]} and {paths.shape[0]} differ")
+    paths = np.broadcast_to(paths, (batch, points, 2))
+    if seeding == "initial":
+        seeds = q0[0] if shared_seed else np.repeat(np.broadcast_to(q0, (batch, n)), points, 0)
+        q, status = sweep_numpy(lengths, seeds, paths.reshape(-1, 2), unreachable)
+        q, status = q.reshape(batch, points, n), status.reshape(batch, points)
+    elif seeding == "previous":
+        q, status = np.empty((batch, points, n)), np.empty((batch, points), dtype=np.uint8)
+        seeds = np.array(np.broadcast_to(q0, (batch, n)))
+        for j in range(points):
+            q[:, j], status[:, j] = sweep_numpy(lengths, seeds, paths[:, j], unreachable)
+            solved = status[:, j] != UNREACHABLE
+            seeds[solved] = q[solved, j]
+    else:
+        raise ValueError(f"seeding: expected 'initial' or 'previous', got {seeding!r}")
+    return q, manipulability_numpy(lengths, q), status

@@ -134,7 +134,7 @@ pub fn solve_batch(
     );
     // A shared seed has one key, so its joint points are computed once per block and lane.
     let seed = |row: usize| (if seeds.shared { 0 } else { row }, seeds.row(row));
-    let target = |row: usize| Vec2::new(targets[2 * row], targets[2 * row + 1]);
+    let target = |row: usize| chain.internal(Vec2::new(targets[2 * row], targets[2 * row + 1]));
     for_each_block(threads, buffers, block_rows(n + 1), |first, (q, status)| {
         let mut solver = RowSolver::new(chain, clamp);
         let rows = first..first + status.data.len();
@@ -245,7 +245,7 @@ pub fn manipulability_batch(
             for (r, value) in m.data.iter_mut().enumerate() {
                 let row = first + r;
                 chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
-                *value = of_points(&points, wrt);
+                *value = of_points(&points, wrt) * area(chain);
             }
         },
     )?;
@@ -274,7 +274,7 @@ pub fn forward_kinematics_batch(
                 let row = first + r;
                 chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
                 for (pair, p) in row_out.chunks_exact_mut(2).zip(&points) {
-                    pair.copy_from_slice(&[p.x, p.y]);
+                    pair.copy_from_slice(&[p.x * chain.scale(), p.y * chain.scale()]);
                 }
             }
         },
@@ -297,6 +297,12 @@ fn solve_row(
     status
 }
 
+/// Manipulability is an area (length squared): internal units back to the user's.
+#[inline]
+fn area(chain: &Chain) -> f64 {
+    chain.scale() * chain.scale()
+}
+
 /// The link angles of solved joint points, or NaN for an unreachable target.
 #[inline]
 fn write_angles(status: Status, points: &[Vec2], q: &mut [f64]) {
@@ -309,11 +315,11 @@ fn write_angles(status: Status, points: &[Vec2], q: &mut [f64]) {
 
 /// The manipulability (link angles) of solved joint points, or NaN for an unreachable target.
 #[inline]
-fn measure(status: Status, points: &[Vec2]) -> f64 {
+fn measure(chain: &Chain, status: Status, points: &[Vec2]) -> f64 {
     if status == Status::Unreachable {
         f64::NAN
     } else {
-        of_points(points, Wrt::Link)
+        of_points(points, Wrt::Link) * area(chain)
     }
 }
 
@@ -325,16 +331,16 @@ fn refuse_unreachable(
     targets: &[f64],
     index: impl Fn(usize) -> Vec<usize>,
 ) -> Result<()> {
-    let n = chain.n();
     for (row, xy) in targets.chunks_exact(2).enumerate() {
         let target = Vec2::new(xy[0], xy[1]);
-        if let Reach::Outside(_) = reach(chain, target, Vec2::zeros()) {
+        if let Reach::Outside(_) = reach(chain, chain.internal(target), Vec2::zeros()) {
+            let (inner, outer) = chain.workspace();
             return Err(Error::Unreachable {
                 arg,
                 index: format_index(&index(row)),
                 distance: target.x.hypot(target.y),
-                inner: chain.inner(n),
-                outer: chain.outer(n),
+                inner,
+                outer,
             });
         }
     }
@@ -365,13 +371,13 @@ impl PlanKernel<'_> {
         };
         let target = |row: usize| {
             let xy = &self.paths.row(row / points)[2 * (row % points)..];
-            Vec2::new(xy[0], xy[1])
+            self.chain.internal(Vec2::new(xy[0], xy[1]))
         };
         let rows = first..first + status.data.len();
         solver.run(rows, seed, target, |row, code, joints| {
             let r = row - first;
             write_angles(code, joints, &mut q.data[r * n..(r + 1) * n]);
-            m.data[r] = measure(code, joints);
+            m.data[r] = measure(self.chain, code, joints);
             status.data[r] = code as u8;
         });
     }
@@ -393,11 +399,13 @@ impl PlanKernel<'_> {
             self.chain.joint_points(self.q0.row(b), &mut old);
             let path = self.paths.row(b);
             for point in 0..points {
-                let target = Vec2::new(path[2 * point], path[2 * point + 1]);
+                let target = self
+                    .chain
+                    .internal(Vec2::new(path[2 * point], path[2 * point + 1]));
                 let q_row = &mut q_path[point * n..(point + 1) * n];
                 let s = solve_row(self.chain, &old, target, self.clamp, &mut new, q_row);
                 status_path[point] = s as u8;
-                m_path[point] = measure(s, &new);
+                m_path[point] = measure(self.chain, s, &new);
                 if s != Status::Unreachable {
                     old.copy_from_slice(&new); // an unreachable point is skipped as a seed
                 }

@@ -9,6 +9,11 @@ pub type Vec2 = Vector2<f64>;
 
 /// A chain of `n >= 2` revolute links in the plane with its base at the origin.
 ///
+/// Lengths and points are held in internal units, the user's divided by [`Chain::scale`]: a power
+/// of two, exactly 1 unless the arm is astronomically large or small (reach outside
+/// `2^-300..2^300`), where products of two lengths would overflow or underflow. Dividing by a power
+/// of two is exact, so results are those of the same arm at a sensible size.
+///
 /// Joint point `p_k` (`p_0` the base, `p_n` the end effector) can lie exactly in the annulus
 /// `inner(k) <= |p| <= outer(k)`, where `outer(k) = l_1 + ... + l_k` and
 /// `inner(k) = max(0, 2 max(l_1..l_k) - outer(k))`.
@@ -21,6 +26,8 @@ pub struct Chain {
     inner: Vec<f64>,
     /// `longest[k]`: the (first) longest of links `1..=k`, `longest[0] = 0`.
     longest: Vec<usize>,
+    /// User units per internal unit.
+    scale: f64,
 }
 
 impl Chain {
@@ -48,6 +55,8 @@ impl Chain {
                 return Err(Error::NonPositiveLength { index, value });
             }
         }
+        let scale = scale_of(lengths.iter().sum())?;
+        let lengths: Vec<f64> = lengths.iter().map(|l| l / scale).collect();
         let mut outer = vec![0.0; lengths.len() + 1];
         let mut inner = vec![0.0; lengths.len() + 1];
         let mut longest = vec![0; lengths.len() + 1];
@@ -62,11 +71,29 @@ impl Chain {
             inner[k + 1] = (2.0 * lengths[longest[k + 1] - 1] - outer[k + 1]).max(0.0);
         }
         Ok(Self {
-            lengths: lengths.to_vec(),
+            lengths,
             outer,
             inner,
             longest,
+            scale,
         })
+    }
+
+    /// User units per internal unit (a power of two; 1 for any arm of sensible size).
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// A user point in internal units.
+    #[inline]
+    pub fn internal(&self, p: Vec2) -> Vec2 {
+        p / self.scale
+    }
+
+    /// The workspace annulus `(r_n, R_n)` in user units.
+    pub fn workspace(&self) -> (f64, f64) {
+        let n = self.n();
+        (self.inner[n] * self.scale, self.outer[n] * self.scale)
     }
 
     /// The number of links `n`.
@@ -74,7 +101,7 @@ impl Chain {
         self.lengths.len()
     }
 
-    /// The link lengths `l_1..l_n`.
+    /// The link lengths `l_1..l_n`, internal units.
     pub fn lengths(&self) -> &[f64] {
         &self.lengths
     }
@@ -122,4 +149,18 @@ impl Chain {
             points[i + 1] = points[i] + Vec2::new(l * c, l * s);
         }
     }
+}
+
+/// The power of two that brings a reach `total` into `2^-300..2^300`, or 1 if it is there.
+fn scale_of(total: f64) -> Result<f64> {
+    const LIMIT: i32 = 300;
+    if !total.is_finite() {
+        return Err(Error::ReachOverflow);
+    }
+    let exponent = total.log2().floor() as i32;
+    Ok(if exponent.abs() <= LIMIT {
+        1.0
+    } else {
+        2f64.powi(exponent)
+    })
 }

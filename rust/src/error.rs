@@ -68,6 +68,9 @@ pub enum Error {
         /// The outer radius `R_n` of the workspace.
         outer: f64,
     },
+    /// The link lengths add up to more than a double holds.
+    #[error("lengths: the total reach overflows a 64-bit float")]
+    ReachOverflow,
     /// A worker thread pool could not be built.
     #[error("threads: could not start a pool: {0}")]
     ThreadPool(String),

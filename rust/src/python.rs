@@ -92,6 +92,7 @@ fn to_pyerr(py: Python<'_>, error: Error) -> PyErr {
             "InvalidInputError"
         }
         Error::ThreadPool(_) => "PlanarikError",
+        Error::ReachOverflow => "InvalidInputError",
         Error::Unreachable {
             index,
             distance,
@@ -240,8 +241,7 @@ fn solve_one<'py>(
 #[pyfunction]
 fn reach(py: Python<'_>, lengths: F64Array<'_>) -> PyResult<(f64, f64)> {
     let chain = chain_of(py, &lengths)?;
-    let n = chain.n();
-    Ok((chain.inner(n), chain.outer(n)))
+    Ok(chain.workspace())
 }
 
 /// The compiled core of planarik; use the `planarik` package instead.

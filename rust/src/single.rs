@@ -36,7 +36,8 @@ pub fn solve_one(
     }
     check_finite("seed", seed.data, seed.shape)?;
     check_finite("target", target.data, target.shape)?;
-    let goal = Vec2::new(target.data[0], target.data[1]);
+    let user_goal = Vec2::new(target.data[0], target.data[1]);
+    let goal = chain.internal(user_goal);
     let mut old = vec![Vec2::zeros(); n + 1];
     chain.joint_points(seed.data, &mut old);
     if policy == Unreachable::Raise {
@@ -44,9 +45,9 @@ pub fn solve_one(
             return Err(Error::Unreachable {
                 arg: "target",
                 index: String::new(),
-                distance: goal.x.hypot(goal.y),
-                inner: chain.inner(n),
-                outer: chain.outer(n),
+                distance: user_goal.x.hypot(user_goal.y),
+                inner: chain.workspace().0,
+                outer: chain.workspace().1,
             });
         }
     }
@@ -57,7 +58,7 @@ pub fn solve_one(
     if status != Status::Unreachable {
         link_angles(&new, &mut q);
         for (pair, p) in points.chunks_exact_mut(2).zip(&new) {
-            pair.copy_from_slice(&[p.x, p.y]);
+            pair.copy_from_slice(&[p.x * chain.scale(), p.y * chain.scale()]);
         }
     }
     Ok(Single {

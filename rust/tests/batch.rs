@@ -213,3 +213,41 @@ fn rows_solved_in_lanes_match_the_scalar_sweep_bitwise() {
         }
     }
 }
+
+#[test]
+fn astronomically_large_or_small_arms_solve_like_sensible_ones() {
+    // Products of two lengths would overflow beyond 1e154 and underflow below 1e-154; the chain
+    // works in units scaled by a power of two, which is exact.
+    let lengths = [4.0, 3.5, 3.0, 2.5, 2.0];
+    let seeds = [2.6, 1.57, 1.4, 1.05, 0.7];
+    let targets = random_targets(1_000, 15.0, 5);
+    let solve = |scale: f64| {
+        let l: Vec<f64> = lengths.iter().map(|v| v * scale).collect();
+        let t: Vec<f64> = targets.iter().map(|v| v * scale).collect();
+        let arm = Chain::new(&l).unwrap();
+        let s = ArrayRef::new(&seeds, &[5]);
+        solve_batch(
+            &arm,
+            s,
+            ArrayRef::new(&t, &[1_000, 2]),
+            Unreachable::Clamp,
+            Some(1),
+        )
+        .unwrap()
+    };
+    let sensible = solve(1.0);
+    for scale in [2f64.powi(520), 2f64.powi(-540), 2f64.powi(1000)] {
+        let extreme = solve(scale);
+        assert_eq!(sensible.status, extreme.status);
+        let same = sensible
+            .link_angles
+            .iter()
+            .zip(&extreme.link_angles)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same, "scale {scale:e}");
+    }
+    assert!(matches!(
+        Chain::new(&[f64::MAX, f64::MAX]),
+        Err(Error::ReachOverflow)
+    ));
+}

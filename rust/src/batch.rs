@@ -8,7 +8,7 @@ use crate::manipulability::{of_points, Wrt};
 use crate::parallel::{block_rows, for_each_block, Rows};
 use crate::shapes::{plan_inputs, pose_rows, solve_inputs, ArrayRef, PlanInputs};
 use crate::solver::RowSolver;
-use crate::sweep::{link_angles, reach, solve_points, Reach, Status};
+use crate::sweep::{angles_or_nan, reach, solve_points, Reach, Status};
 use crate::validate::check_finite;
 
 /// What to do with a target outside the workspace.
@@ -138,10 +138,8 @@ pub fn solve_batch(
     for_each_block(threads, buffers, block_rows(n + 1), |first, (q, status)| {
         let mut solver = RowSolver::new(chain, clamp);
         let rows = first..first + status.data.len();
-        solver.run(rows, seed, target, |row, code, points| {
-            let r = row - first;
-            write_angles(code, points, &mut q.data[r * n..(r + 1) * n]);
-            status.data[r] = code as u8;
+        solver.run(rows, seed, target, q.data, |row, code, _| {
+            status.data[row - first] = code as u8;
         });
     })?;
     Ok(out)
@@ -293,7 +291,7 @@ fn solve_row(
     q: &mut [f64],
 ) -> Status {
     let status = solve_points(chain, old, target, clamp, new);
-    write_angles(status, new, q);
+    angles_or_nan(status, new, q);
     status
 }
 
@@ -301,16 +299,6 @@ fn solve_row(
 #[inline]
 fn area(chain: &Chain) -> f64 {
     chain.scale() * chain.scale()
-}
-
-/// The link angles of solved joint points, or NaN for an unreachable target.
-#[inline]
-fn write_angles(status: Status, points: &[Vec2], q: &mut [f64]) {
-    if status == Status::Unreachable {
-        q.fill(f64::NAN);
-    } else {
-        link_angles(points, q);
-    }
 }
 
 /// The manipulability (link angles) of solved joint points, or NaN for an unreachable target.
@@ -362,7 +350,6 @@ impl PlanKernel<'_> {
     /// Rows are single path points `first..`; the seed's joint points are computed once per
     /// path (once in all when the paths share `q0`).
     fn initial(&self, first: usize, (q, m, status): PlanBlock<'_>) {
-        let n = self.chain.n();
         let points = self.points;
         let mut solver = RowSolver::new(self.chain, self.clamp);
         let seed = |row: usize| {
@@ -374,11 +361,9 @@ impl PlanKernel<'_> {
             self.chain.internal(Vec2::new(xy[0], xy[1]))
         };
         let rows = first..first + status.data.len();
-        solver.run(rows, seed, target, |row, code, joints| {
-            let r = row - first;
-            write_angles(code, joints, &mut q.data[r * n..(r + 1) * n]);
-            m.data[r] = measure(self.chain, code, joints);
-            status.data[r] = code as u8;
+        solver.run(rows, seed, target, q.data, |row, code, joints| {
+            m.data[row - first] = measure(self.chain, code, joints);
+            status.data[row - first] = code as u8;
         });
     }
 

@@ -43,24 +43,51 @@ const AT: [f64; 11] = [
 /// ```
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let steep = ay > ax;
-    let (small, large) = if steep { (ax, ay) } else { (ay, ax) };
-    if !(large > 0.0 && large.is_finite()) {
+    if !finite_direction(y, x) {
         return y.atan2(x);
     }
+    atan2_finite(y, x)
+}
+
+/// [`atan2`] of `L` directions at once, lane by lane bitwise the same: written as a loop of
+/// selects over lanes, it compiles to vector instructions.
+#[inline]
+pub fn atan2_lanes<const L: usize>(y: [f64; L], x: [f64; L]) -> [f64; L] {
+    let mut angles = [0.0; L];
+    let mut special = false;
+    for lane in 0..L {
+        special |= !finite_direction(y[lane], x[lane]);
+        angles[lane] = atan2_finite(y[lane], x[lane]);
+    }
+    if special {
+        for lane in 0..L {
+            angles[lane] = atan2(y[lane], x[lane]);
+        }
+    }
+    angles
+}
+
+/// Whether `(x, y)` is a nonzero, finite direction (else libm's conventions apply).
+#[inline]
+fn finite_direction(y: f64, x: f64) -> bool {
+    let large = x.abs().max(y.abs());
+    large > 0.0 && large.is_finite()
+}
+
+/// The angle of a nonzero, finite `(x, y)`.
+#[inline]
+fn atan2_finite(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ay > ax;
+    let small = if steep { ax } else { ay };
+    let large = if steep { ay } else { ax };
     // (t - 1) / (t + 1) with t = small / large, in one division.
     let reduced = small > TAN_PI_8 * large;
-    let u = if reduced {
-        (small - large) / (small + large)
-    } else {
-        small / large
-    };
-    let (hi, lo) = if reduced {
-        (FRAC_PI_4, PIO4_LO)
-    } else {
-        (0.0, 0.0)
-    };
+    let numerator = if reduced { small - large } else { small };
+    let denominator = if reduced { small + large } else { large };
+    let u = numerator / denominator;
+    let hi = if reduced { FRAC_PI_4 } else { 0.0 };
+    let lo = if reduced { PIO4_LO } else { 0.0 };
     let mut angle = hi - ((u * odd_series(u) - lo) - u);
     angle = if steep {
         (FRAC_PI_2 - angle) + PIO2_LO

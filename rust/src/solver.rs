@@ -2,8 +2,9 @@
 //! the seed points kept between rows that share a seed.
 
 use crate::chain::{Chain, Vec2};
+use crate::fastmath::atan2_lanes;
 use crate::lanes::{solve_lanes, LANES};
-use crate::sweep::{solve_points, Status};
+use crate::sweep::{angles_or_nan, solve_points, Status};
 use std::ops::Range;
 
 /// Per-block scratch: allocated once per block of rows, never per row.
@@ -33,16 +34,20 @@ impl<'c> RowSolver<'c> {
         }
     }
 
-    /// Solves `rows`. `seed(row)` names the row's seed, `(key, link angles)`: rows with the same
-    /// key share a seed, whose joint points are then computed once. `emit(row, status, points)`
-    /// receives each row's joint points (meaningless when the status is unreachable).
+    /// Solves `rows`, writing their link angles (NaN if unreachable) into `angles`, `n` per row
+    /// from `rows.start`. `seed(row)` names the row's seed, `(key, link angles)`: rows with the
+    /// same key share a seed, whose joint points are then computed once. `emit(row, status,
+    /// points)` receives each row's joint points (meaningless when the status is unreachable).
     pub fn run<'s>(
         &mut self,
         rows: Range<usize>,
         seed: impl Fn(usize) -> (usize, &'s [f64]),
         target: impl Fn(usize) -> Vec2,
+        angles: &mut [f64],
         mut emit: impl FnMut(usize, Status, &[Vec2]),
     ) {
+        let n = self.chain.n();
+        let first = rows.start;
         let mut row = rows.start;
         while row + LANES <= rows.end {
             for lane in 0..LANES {
@@ -51,6 +56,7 @@ impl<'c> RowSolver<'c> {
             let targets: [Vec2; LANES] = std::array::from_fn(|lane| target(row + lane));
             let old = std::array::from_fn(|lane| self.seeds[lane].as_slice());
             let regular = solve_lanes(self.chain, old, targets, &mut self.lanes);
+            self.lane_angles(&mut angles[(row - first) * n..(row - first + LANES) * n]);
             for (lane, &done) in regular.iter().enumerate() {
                 let status = if done {
                     for (point, joint) in self.points.iter_mut().zip(&self.lanes) {
@@ -58,13 +64,10 @@ impl<'c> RowSolver<'c> {
                     }
                     Status::Solved
                 } else {
-                    let seed = &self.seeds[lane];
-                    solve_points(
-                        self.chain,
-                        seed,
+                    self.solve_alone(
+                        lane,
                         targets[lane],
-                        self.clamp,
-                        &mut self.points,
+                        &mut angles[(row - first + lane) * n..(row - first + lane + 1) * n],
                     )
                 };
                 emit(row + lane, status, &self.points);
@@ -73,15 +76,38 @@ impl<'c> RowSolver<'c> {
         }
         for row in row..rows.end {
             self.load_seed(0, seed(row));
-            let status = solve_points(
-                self.chain,
-                &self.seeds[0],
+            let status = self.solve_alone(
+                0,
                 target(row),
-                self.clamp,
-                &mut self.points,
+                &mut angles[(row - first) * n..(row - first + 1) * n],
             );
             emit(row, status, &self.points);
         }
+    }
+
+    /// The link angles of a lane group, `LANES` rows of `n`, computed across lanes at once.
+    fn lane_angles(&self, rows: &mut [f64]) {
+        let n = self.chain.n();
+        for (link, pair) in self.lanes.windows(2).enumerate() {
+            let y = std::array::from_fn::<f64, LANES, _>(|lane| pair[1][lane].y - pair[0][lane].y);
+            let x = std::array::from_fn::<f64, LANES, _>(|lane| pair[1][lane].x - pair[0][lane].x);
+            for (lane, angle) in atan2_lanes(y, x).into_iter().enumerate() {
+                rows[lane * n + link] = angle;
+            }
+        }
+    }
+
+    /// Solves one row with the scalar sweep from the seed in lane `lane`.
+    fn solve_alone(&mut self, lane: usize, target: Vec2, angles: &mut [f64]) -> Status {
+        let status = solve_points(
+            self.chain,
+            &self.seeds[lane],
+            target,
+            self.clamp,
+            &mut self.points,
+        );
+        angles_or_nan(status, &self.points, angles);
+        status
     }
 
     fn load_seed(&mut self, lane: usize, (key, angles): (usize, &[f64])) {

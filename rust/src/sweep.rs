@@ -214,6 +214,16 @@ pub(crate) fn close(chain: &Chain, second: Vec2, old_first: Vec2) -> Vec2 {
     nearer_intersection(chain.length(1), second, chain.length(2), old_first)
 }
 
+/// The link angles of solved joint points, or NaN for an unreachable target.
+#[inline]
+pub fn angles_or_nan(status: Status, points: &[Vec2], q: &mut [f64]) {
+    if status == Status::Unreachable {
+        q.fill(f64::NAN);
+    } else {
+        link_angles(points, q);
+    }
+}
+
 /// Link angles of joint points: `q_i = atan2` of link `i`, radians in `[-pi, pi]`.
 #[inline]
 pub fn link_angles(points: &[Vec2], q: &mut [f64]) {

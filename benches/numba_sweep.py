@@ -2,7 +2,7 @@
 
 Written as a careful user would: ``@njit(parallel=True)`` with ``prange`` over blocks of rows,
 one ``(n+1)``-point work array per block (never per row), angles written straight into the
-output. ``fastmath=False`` keeps IEEE semantics so results match ``planarik.reference``.
+output, and lengths as ``sqrt(x*x + y*y)`` (libm's ``hypot`` is slower; the core avoids it too). ``fastmath=False`` keeps IEEE semantics so results match ``planarik.reference``.
 Numba is imported lazily; check :func:`available` first.
 """
 
@@ -30,15 +30,20 @@ def _build():
     from numba import njit, prange
 
     @njit(fastmath=False, cache=False, inline="always")
+    def length(dx, dy):
+        # As planarik's core does: libm's hypot would cost this rival a fifth of its time.
+        return np.sqrt(dx * dx + dy * dy)
+
+    @njit(fastmath=False, cache=False, inline="always")
     def along(radius, dx, dy):
-        norm = np.hypot(dx, dy)
+        norm = length(dx, dy)
         if norm == 0:
             return radius * 1.0, 0.0
         return radius * (dx / norm), radius * (dy / norm)
 
     @njit(fastmath=False, cache=False, inline="always")
     def intersect(r1, cx, cy, r2, ox, oy):
-        d = np.hypot(cx, cy)
+        d = length(cx, cy)
         if d == 0:
             return along(r1, ox, oy)
         a = (d * d + r1 * r1 - r2 * r2) / (2.0 * d)
@@ -63,12 +68,12 @@ def _build():
         for k in range(n - 1, 1, -1):
             step = lengths[k]
             dx, dy = ox[k] - cx, oy[k] - cy
-            dist = np.hypot(dx, dy)
+            dist = length(dx, dy)
             if dist == 0:
                 dx, dy = ox[k] - ox[k + 1], oy[k] - oy[k + 1]
-                dist = np.hypot(dx, dy)
+                dist = length(dx, dy)
             nx, ny = cx + step * (dx / dist), cy + step * (dy / dist)
-            rho = np.hypot(nx, ny)
+            rho = length(nx, ny)
             if rho > outer[k - 1] or rho < inner[k - 1]:
                 radius = outer[k - 1] if rho > outer[k - 1] else inner[k - 1]
                 nx, ny = intersect(radius, cx, cy, step, ox[k], oy[k])
@@ -86,7 +91,7 @@ def _build():
             ox, oy = np.empty(n + 1), np.empty(n + 1)
             for row in range(b * rows // blocks, (b + 1) * rows // blocks):
                 cx, cy = targets[row, 0], targets[row, 1]
-                rho = np.hypot(cx, cy)
+                rho = length(cx, cy)
                 far, near = rho > outer[n - 1] + tol, rho < inner[n - 1] - tol
                 status[row] = 0
                 if far or near:

@@ -1,57 +1,87 @@
 //! The sweep for `LANES` targets at once. The sweep is a chain of roots and divisions, each
-//! waiting on the last; interleaving independent rows keeps the processor busy meanwhile. Only
-//! the common case runs in lanes (a reachable target, no joint on a reach circle); a lane that
-//! leaves it is handed back to the scalar sweep, so every row's result is bitwise the one
-//! [`solve_points`](crate::sweep::solve_points) gives.
+//! waiting on the last; interleaving independent rows keeps the processor busy meanwhile. Each
+//! lane does what the scalar [`solve_points`](crate::sweep::solve_points) does, operation for
+//! operation, so results are bitwise the same; the one case left to the scalar sweep is a joint
+//! that sits exactly on its moved neighbour (no direction to move it in).
 
 use crate::chain::{Chain, Vec2};
 use crate::geometry::length;
-use crate::sweep::{boundary, close, reach, Reach};
+use crate::sweep::{boundary, close, fold_with, onto_boundary, reach, Reach, Status};
 
 /// Rows solved together.
 pub const LANES: usize = 4;
 
 /// Solves the targets of `LANES` rows from their seed points `old[lane]` into `new[joint][lane]`.
 ///
-/// Returns, per lane, whether it was solved here (status solved); a lane that returns `false`
-/// must be solved by [`solve_points`](crate::sweep::solve_points), and its `new` entries are
-/// meaningless.
+/// Returns each lane's status, or `None` for a lane the scalar sweep must solve (its `new`
+/// entries are then meaningless, as are those of an unreachable lane).
 pub fn solve_lanes(
     chain: &Chain,
     old: [&[Vec2]; LANES],
     targets: [Vec2; LANES],
+    clamp: bool,
     new: &mut [[Vec2; LANES]],
-) -> [bool; LANES] {
+) -> [Option<Status>; LANES] {
     let n = chain.n();
     debug_assert!(new.len() == n + 1 && old.iter().all(|o| o.len() == n + 1));
-    let mut regular = [true; LANES];
+    let mut status = [Some(Status::Solved); LANES];
+    // Lanes whose remaining joints are already placed (folded, unreachable or left to scalar).
+    let mut done = [false; LANES];
     for lane in 0..LANES {
         new[n][lane] = match reach(chain, targets[lane], old[lane][n]) {
-            Reach::Inside(goal) if boundary(chain, n, goal).is_none() => goal,
-            _ => {
-                regular[lane] = false;
-                targets[lane]
+            Reach::Inside(goal) => goal,
+            Reach::Outside(nearest) if clamp => {
+                status[lane] = Some(Status::Clamped);
+                nearest
+            }
+            Reach::Outside(nearest) => {
+                (status[lane], done[lane]) = (Some(Status::Unreachable), true);
+                nearest
             }
         };
+        if let (false, Some(side)) = (done[lane], boundary(chain, n, new[n][lane])) {
+            fold_lane(chain, n, side, new, lane);
+            done[lane] = true;
+        }
     }
     for k in (2..n).rev() {
         let link = chain.length(k + 1);
-        let (inner, outer) = (chain.inner(k), chain.outer(k));
         for lane in 0..LANES {
-            // The common case of the scalar `place_joint`, without branches.
             let next = new[k + 1][lane];
             let offset = old[lane][k] - next;
             let len = length(offset);
-            let placed = next + offset * (link / len);
-            let squared = placed.norm_squared();
-            let free = squared < outer * outer && (inner == 0.0 || squared > inner * inner);
-            regular[lane] &= len > 0.0 && free;
-            new[k][lane] = placed;
+            let candidate = next + offset * (link / len);
+            if done[lane] {
+                continue;
+            }
+            if len == 0.0 {
+                (status[lane], done[lane]) = (None, true);
+            } else if let Some(side) = boundary(chain, k, candidate) {
+                new[k][lane] = onto_boundary(chain, k, side, next, link, old[lane][k]);
+                fold_lane(chain, k, side, new, lane);
+                done[lane] = true;
+            } else {
+                new[k][lane] = candidate;
+            }
         }
     }
     for lane in 0..LANES {
-        new[1][lane] = close(chain, new[2][lane], old[lane][1]);
-        new[0][lane] = Vec2::zeros();
+        if !done[lane] {
+            new[1][lane] = close(chain, new[2][lane], old[lane][1]);
+            new[0][lane] = Vec2::zeros();
+        }
     }
-    regular
+    status
+}
+
+/// Folds lane `lane` below joint `k` (see the scalar sweep's `fold`).
+fn fold_lane(
+    chain: &Chain,
+    k: usize,
+    side: crate::sweep::Boundary,
+    new: &mut [[Vec2; LANES]],
+    lane: usize,
+) {
+    let top = new[k][lane];
+    fold_with(chain, k, side, top, |j, point| new[j][lane] = point);
 }

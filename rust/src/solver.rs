@@ -55,22 +55,24 @@ impl<'c> RowSolver<'c> {
             }
             let targets: [Vec2; LANES] = std::array::from_fn(|lane| target(row + lane));
             let old = std::array::from_fn(|lane| self.seeds[lane].as_slice());
-            let regular = solve_lanes(self.chain, old, targets, &mut self.lanes);
-            self.lane_angles(&mut angles[(row - first) * n..(row - first + LANES) * n]);
-            for (lane, &done) in regular.iter().enumerate() {
-                let status = if done {
-                    for (point, joint) in self.points.iter_mut().zip(&self.lanes) {
-                        *point = joint[lane];
+            let status = solve_lanes(self.chain, old, targets, self.clamp, &mut self.lanes);
+            let block = &mut angles[(row - first) * n..(row - first + LANES) * n];
+            self.lane_angles(block);
+            for (lane, code) in status.into_iter().enumerate() {
+                let row_angles = &mut block[lane * n..(lane + 1) * n];
+                let code = match code {
+                    Some(code) => {
+                        for (point, joint) in self.points.iter_mut().zip(&self.lanes) {
+                            *point = joint[lane];
+                        }
+                        if code == Status::Unreachable {
+                            row_angles.fill(f64::NAN);
+                        }
+                        code
                     }
-                    Status::Solved
-                } else {
-                    self.solve_alone(
-                        lane,
-                        targets[lane],
-                        &mut angles[(row - first + lane) * n..(row - first + lane + 1) * n],
-                    )
+                    None => self.solve_alone(lane, targets[lane], row_angles),
                 };
-                emit(row + lane, status, &self.points);
+                emit(row + lane, code, &self.points);
             }
             row += LANES;
         }

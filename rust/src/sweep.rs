@@ -166,15 +166,26 @@ fn place_joint(
         .unwrap_or(next + Vec2::x() * link);
     match boundary(chain, k, candidate) {
         None => (candidate, None),
-        Some(Boundary::Outer) => (
-            nearer_intersection(chain.outer(k), next, link, old),
-            Some(Boundary::Outer),
-        ),
-        Some(Boundary::Inner) => (
-            nearer_intersection(chain.inner(k), next, link, old),
-            Some(Boundary::Inner),
-        ),
+        Some(side) => (onto_boundary(chain, k, side, next, link, old), Some(side)),
     }
+}
+
+/// Joint `k` on its reach circle `side`, `link` away from joint `k + 1` at `next`, nearer `old`
+/// (paper step 9; the inner circle is beyond the paper).
+#[inline]
+pub(crate) fn onto_boundary(
+    chain: &Chain,
+    k: usize,
+    side: Boundary,
+    next: Vec2,
+    link: f64,
+    old: Vec2,
+) -> Vec2 {
+    let radius = match side {
+        Boundary::Outer => chain.outer(k),
+        Boundary::Inner => chain.inner(k),
+    };
+    nearer_intersection(radius, next, link, old)
 }
 
 /// Joints `0..k` once joint `k` is on a boundary, where the pose of links `1..=k` is unique.
@@ -184,24 +195,37 @@ fn place_joint(
 /// link to its length to rounding.
 #[inline]
 fn fold(chain: &Chain, k: usize, side: Boundary, new: &mut [Vec2]) {
-    let direction = unit(new[k]).unwrap_or(Vec2::x());
-    new[0] = Vec2::zeros();
+    let top = new[k];
+    fold_with(chain, k, side, top, |j, point| new[j] = point);
+}
+
+/// [`fold`] for any layout of points: `put(j, p)` stores joint `j < k` given joint `k` at `top`.
+#[inline]
+pub(crate) fn fold_with(
+    chain: &Chain,
+    k: usize,
+    side: Boundary,
+    top: Vec2,
+    mut put: impl FnMut(usize, Vec2),
+) {
+    let direction = unit(top).unwrap_or(Vec2::x());
+    put(0, Vec2::zeros());
     match side {
         Boundary::Outer => {
-            for (j, point) in new.iter_mut().enumerate().take(k).skip(1) {
-                *point = direction * chain.outer(j);
+            for j in 1..k {
+                put(j, direction * chain.outer(j));
             }
         }
         Boundary::Inner => {
             let longest = chain.longest(k);
             let mut along = 0.0;
-            for (j, point) in new.iter_mut().enumerate().take(k).skip(1) {
+            for j in 1..k {
                 along += if j == longest {
                     chain.length(j)
                 } else {
                     -chain.length(j)
                 };
-                *point = direction * along;
+                put(j, direction * along);
             }
         }
     }

@@ -56,3 +56,24 @@ def test_random_seeds_per_target_also_solve_everything(lengths):
     rng = np.random.default_rng(12)
     seeds = rng.uniform(-np.pi, np.pi, (TARGETS, 5))
     assert_all_exact(lengths, seeds, annulus_targets(0.0, 15.0, TARGETS, seed=13))
+
+
+def outer_check_only_misses(lengths: np.ndarray, seeds: np.ndarray, targets: np.ndarray) -> int:
+    """How many targets the paper's method as written (outer check only) fails to reach."""
+    from planarik.reference import sweep_numpy
+
+    q, _ = sweep_numpy(lengths, seeds, targets, inner_check=False)
+    points = planarik.forward_kinematics(lengths, q)
+    links = np.hypot(*np.moveaxis(np.diff(points, axis=1), -1, 0))
+    miss = np.hypot(*(points[:, -1] - targets).T)
+    outer = float(np.sum(lengths))
+    failed = (miss > 1e-9 * outer) | (np.abs(links - lengths).max(axis=1) > 1e-9 * outer)
+    return int(failed.sum())
+
+
+def test_the_paper_method_as_written_misses_what_the_inner_check_solves(lengths, q0):
+    # The README quotes this count: the same 5000 targets as the first test.
+    targets = annulus_targets(0.0, 15.0, TARGETS, seed=10)
+    misses = outer_check_only_misses(lengths, q0, targets)
+    print(f"outer check only: {misses} of {TARGETS} reachable targets missed")
+    assert 0 < misses < TARGETS * 0.02

@@ -176,7 +176,7 @@ def _spread(values, mask):
     return full
 
 
-def sweep_numpy(lengths, seeds, targets, unreachable="nan"):
+def sweep_numpy(lengths, seeds, targets, unreachable="nan", *, inner_check=True):
     """Solve many targets with the geometric sweep, vectorised over targets.
 
     Parameters
@@ -189,6 +189,9 @@ def sweep_numpy(lengths, seeds, targets, unreachable="nan"):
         End-effector targets.
     unreachable : {"nan", "clamp"}
         ``"nan"``: NaN row, status 2; ``"clamp"``: solve for the nearest workspace point, status 1.
+    inner_check : bool
+        Keep each joint outside its inner reach ``r_k`` (DESIGN.md). ``False`` is the paper's
+        method as written, with the outer check only, whose closure misses some reachable targets.
 
     Returns
     -------
@@ -214,7 +217,8 @@ def sweep_numpy(lengths, seeds, targets, unreachable="nan"):
         sl = slice(lo, min(lo + rows, batch))
         chunk_seeds = seeds if seeds.shape[0] == 1 else seeds[sl]
         tx, ty, st = _prepare_targets(lengths, outer, inner, chunk_seeds, targets[sl], unreachable)
-        link_angles[sl] = _sweep_chunk(lengths, outer, inner, chunk_seeds, tx, ty).T
+        joint_inner = inner if inner_check else np.zeros_like(inner)
+        link_angles[sl] = _sweep_chunk(lengths, outer, joint_inner, chunk_seeds, tx, ty).T
         status[sl] = st
     link_angles[status == UNREACHABLE] = np.nan
     return link_angles, status

@@ -2,7 +2,8 @@
 
 Written as a careful user would: ``@njit(parallel=True)`` with ``prange`` over blocks of rows,
 one ``(n+1)``-point work array per block (never per row), angles written straight into the
-output, and lengths as ``sqrt(x*x + y*y)`` (libm's ``hypot`` is slower; the core avoids it too). ``fastmath=False`` keeps IEEE semantics so results match ``planarik.reference``.
+output, and lengths as ``sqrt(x*x + y*y)`` (libm's ``hypot`` is slower; the core avoids it
+too). ``fastmath=False`` keeps IEEE semantics so results match ``planarik.reference``.
 Numba is imported lazily; check :func:`available` first.
 """
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+
 import planarik
 from planarik import paths
 from planarik.compare import compare

@@ -11,6 +11,7 @@ Run: ``python examples/paper_comparison.py``
 from pathlib import Path
 
 import numpy as np
+
 import planarik
 from planarik import paths
 from planarik.compare import compare

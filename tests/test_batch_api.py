@@ -58,8 +58,7 @@ def test_plan_batch_shapes_and_dtypes(seeding):
     solved = status == planarik.STATUS_SOLVED
     assert np.isnan(m[~solved]).all() and (m[solved] >= 0).all()
     # the plan's measure comes from the sweep's joint points, this one from FK of the angles
-    np.testing.assert_allclose(m[solved], planarik.manipulability(L, q[solved]), rtol=0,
-                               atol=1e-12)
+    np.testing.assert_allclose(m[solved], planarik.manipulability(L, q[solved]), rtol=0, atol=1e-12)
 
 
 def test_results_are_new_writeable_arrays():
@@ -228,8 +227,9 @@ def test_converted_inputs_give_the_float64_result(conversion):
     assert_same(planarik.solve_batch(*converted), expected)
     paths = targets.reshape(8, 8, 2)
     expected = planarik.plan_batch(lengths, seeds[:8], paths, seeding="previous")
-    got = planarik.plan_batch(convert(lengths), convert(seeds[:8]), convert(paths),
-                              seeding="previous")
+    got = planarik.plan_batch(
+        convert(lengths), convert(seeds[:8]), convert(paths), seeding="previous"
+    )
     assert_same(got, expected)
     np.testing.assert_array_equal(
         planarik.manipulability(convert(lengths), convert(seeds)),
@@ -241,14 +241,15 @@ def test_integer_inputs_give_the_float64_result():
     lengths = np.array([4, 3, 3, 2, 2])
     seeds = np.array([[3, 2, 1, 0, -1], [0, 1, 2, 3, 4]])
     targets = np.array([[3, 8], [-5, 2]])
-    expected = planarik.solve_batch(lengths.astype(float), seeds.astype(float),
-                                    targets.astype(float))
+    expected = planarik.solve_batch(
+        lengths.astype(float), seeds.astype(float), targets.astype(float)
+    )
     for dtype in (np.int64, np.int32, np.int8):
-        got = planarik.solve_batch(lengths.astype(dtype), seeds.astype(dtype),
-                                   targets.astype(dtype))
+        got = planarik.solve_batch(
+            lengths.astype(dtype), seeds.astype(dtype), targets.astype(dtype)
+        )
         assert_same(got, expected)
-    assert_same(planarik.solve_batch(lengths.tolist(), seeds.tolist(), targets.tolist()),
-                expected)
+    assert_same(planarik.solve_batch(lengths.tolist(), seeds.tolist(), targets.tolist()), expected)
 
 
 def test_the_inputs_are_not_modified():
@@ -314,8 +315,9 @@ def test_a_ten_thousand_link_arm_lands_on_its_targets():
     points = planarik.forward_kinematics(lengths, q)
     np.testing.assert_allclose(points[:, -1], targets, rtol=0, atol=1e-12 * reach)
     links = np.hypot(*np.moveaxis(np.diff(points, axis=1), -1, 0))
-    np.testing.assert_allclose(links, np.broadcast_to(lengths, links.shape), rtol=0,
-                               atol=1e-12 * reach)
+    np.testing.assert_allclose(
+        links, np.broadcast_to(lengths, links.shape), rtol=0, atol=1e-12 * reach
+    )
 
 
 # the unreachable policy on batches

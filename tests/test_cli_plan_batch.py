@@ -6,9 +6,10 @@ import json
 import math
 
 import numpy as np
-import planarik
 import pytest
 from PIL import Image
+
+import planarik
 from planarik.cli import main
 
 LENGTHS = "4,3.5,3,2.5,2"

@@ -4,8 +4,9 @@ import dataclasses
 import math
 
 import numpy as np
-import planarik
 import pytest
+
+import planarik
 from planarik import paths
 from planarik.compare import compare, is_closed, repeat_loop, wrap_angle
 

@@ -37,8 +37,10 @@ def mp_manipulability(lengths: np.ndarray, q: np.ndarray, wrt: str) -> mpmath.mp
     """The exact (50-digit) measure of the float64 pose, by Cauchy-Binet."""
     with mpmath.workdps(50):
         columns = [
-            (-mpmath.mpf(float(length)) * mpmath.sin(mpmath.mpf(float(angle))),
-             mpmath.mpf(float(length)) * mpmath.cos(mpmath.mpf(float(angle))))
+            (
+                -mpmath.mpf(float(length)) * mpmath.sin(mpmath.mpf(float(angle))),
+                mpmath.mpf(float(length)) * mpmath.cos(mpmath.mpf(float(angle))),
+            )
             for length, angle in zip(lengths, q)
         ]
         if wrt == "joint":

@@ -87,9 +87,7 @@ def test_tables_1_to_3_joint_2_angles_and_manipulability_to_the_published_error(
 ):
     plan = arm.plan(q0, path, seeding="initial")
     table = published(tables, "initial_seeding")
-    np.testing.assert_allclose(
-        plan.joint_points[:, 1], table["points"][:, 1], rtol=0, atol=0.007
-    )
+    np.testing.assert_allclose(plan.joint_points[:, 1], table["points"][:, 1], rtol=0, atol=0.007)
     np.testing.assert_allclose(plan.link_angles[:, :2], table["q"][:, :2], rtol=0, atol=0.003)
     np.testing.assert_allclose(plan.manipulability, table["m"], rtol=0, atol=0.012)
 

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from planarik import paths
 from planarik.errors import InvalidInputError, ShapeError
 

@@ -10,9 +10,10 @@ import pytest
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
-import planarik  # noqa: E402
 from matplotlib.patches import Ellipse, Wedge  # noqa: E402
 from PIL import Image  # noqa: E402
+
+import planarik  # noqa: E402
 from planarik import paths, plot  # noqa: E402
 from planarik.compare import compare  # noqa: E402
 

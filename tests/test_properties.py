@@ -207,11 +207,13 @@ def test_scaling_by_a_power_of_two_scales_the_solution_exactly(data):
     angle = ANGLE.filter(lambda a: a == 0 or abs(a) > NORMAL)
     fraction = FRACTION.filter(lambda u: u == 0 or u > NORMAL)
     seed = np.array(data.draw(st.lists(angle, min_size=len(lengths), max_size=len(lengths))))
-    targets = np.stack([
-        point(inner + data.draw(fraction) * (outer - inner), data.draw(angle)),
-        point(outer * (1 + 1e-9) * data.draw(st.floats(1.0, 100.0)), data.draw(angle)),
-        point(inner * (1 - 1e-9) * data.draw(fraction), data.draw(angle)),
-    ])
+    targets = np.stack(
+        [
+            point(inner + data.draw(fraction) * (outer - inner), data.draw(angle)),
+            point(outer * (1 + 1e-9) * data.draw(st.floats(1.0, 100.0)), data.draw(angle)),
+            point(inner * (1 - 1e-9) * data.draw(fraction), data.draw(angle)),
+        ]
+    )
     scale = 2.0 ** data.draw(st.integers(-480, 480))
     expected = planarik.solve_batch(lengths, seed, targets, unreachable="clamp")
     got = planarik.solve_batch(lengths * scale, seed, targets * scale, unreachable="clamp")

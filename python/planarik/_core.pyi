@@ -1,6 +1,5 @@
 # The compiled core (rust/src/python.rs). Inputs must already be float64 C-contiguous arrays;
 # planarik's public functions convert them. Checked by `python -m mypy.stubtest planarik._core`.
-from typing import Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -12,7 +11,7 @@ def solve_batch(
     seeds: npt.NDArray[np.float64],
     targets: npt.NDArray[np.float64],
     unreachable: str = "nan",
-    threads: Optional[int] = None,
+    threads: int | None = None,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
 def plan_batch(
     lengths: npt.NDArray[np.float64],
@@ -20,18 +19,18 @@ def plan_batch(
     paths: npt.NDArray[np.float64],
     seeding: str = "initial",
     unreachable: str = "nan",
-    threads: Optional[int] = None,
+    threads: int | None = None,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
 def manipulability(
     lengths: npt.NDArray[np.float64],
     q: npt.NDArray[np.float64],
     wrt: str = "link",
-    threads: Optional[int] = None,
+    threads: int | None = None,
 ) -> npt.NDArray[np.float64]: ...
 def forward_kinematics(
     lengths: npt.NDArray[np.float64],
     q: npt.NDArray[np.float64],
-    threads: Optional[int] = None,
+    threads: int | None = None,
 ) -> npt.NDArray[np.float64]: ...
 def reach(lengths: npt.NDArray[np.float64]) -> tuple[float, float]: ...
 def solve_one(

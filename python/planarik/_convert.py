@@ -54,9 +54,10 @@ def check_threads(threads: Any) -> int | None:
         return None
     if isinstance(threads, bool) or not isinstance(threads, numbers.Integral):
         raise InvalidInputError(f"threads: expected None or an integer >= 1, got {threads!r}")
-    if not 1 <= threads <= MAX_THREADS:
-        raise InvalidInputError(f"threads: expected None or 1..{MAX_THREADS}, got {threads}")
-    return int(threads)
+    count = int(threads)
+    if not 1 <= count <= MAX_THREADS:
+        raise InvalidInputError(f"threads: expected None or 1..{MAX_THREADS}, got {count}")
+    return count
 
 
 def check_option(name: str, value: Any) -> str:

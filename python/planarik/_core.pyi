@@ -5,6 +5,15 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "__version__",
+    "forward_kinematics",
+    "manipulability",
+    "plan_batch",
+    "reach",
+    "solve_batch",
+    "solve_one",
+]
 
 def solve_batch(
     lengths: npt.NDArray[np.float64],

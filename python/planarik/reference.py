@@ -101,11 +101,13 @@ def _along(radius, dx, dy, mask, x, y):
     return x, y
 
 
-def _sweep_chunk(lengths, outer, inner, seeds, tx, ty):
+def _sweep_chunk(lengths, outer, inner, seeds, tx, ty, goal_rho):
     """Sweep one chunk. ``seeds`` is ``(b, n)`` or ``(1, n)``; targets ``(b,)``; returns ``(n, b)``.
 
     Arrays are kept link-major (``(n+1, b)``) so every step of the loop over links reads
-    contiguous rows.
+    contiguous rows. A row whose joint lands on a reach circle is finished by :func:`_fold`;
+    ``goal_rho`` ``(b,)`` is the distance that decides it for the target (a clamped target is on
+    its circle by definition, whatever the rounding of its coordinates).
     """
     n = lengths.size
     old = np.zeros((2, n + 1, seeds.shape[0]))
@@ -115,6 +117,7 @@ def _sweep_chunk(lengths, outer, inner, seeds, tx, ty):
     ox, oy = old
     out = np.empty((n, tx.size))
     cx, cy = tx, ty  # new_{k+1}, starting from new_n = t
+    folded = _fold(out, lengths, n, np.zeros(tx.size, bool), tx, ty, outer[-1], inner[-1], goal_rho)
     for k in range(n - 1, 1, -1):  # joint k (1-based); link k+1 is lengths[k]
         step = lengths[k]
         dx, dy = ox[k] - cx, oy[k] - cy
@@ -133,16 +136,35 @@ def _sweep_chunk(lengths, outer, inner, seeds, tx, ty):
             okx = np.broadcast_to(ox[k], cx.shape)[bad]
             oky = np.broadcast_to(oy[k], cx.shape)[bad]
             nx[bad], ny[bad] = _intersect(radius, cx[bad], cy[bad], step, okx, oky)
-        out[k] = np.arctan2(cy - ny, cx - nx)
+        out[k] = np.where(folded, out[k], np.arctan2(cy - ny, cx - nx))
+        folded = _fold(out, lengths, k, folded, nx, ny, outer[k - 1], inner[k - 1], rho)
         cx, cy = nx, ny
     x1, y1 = _intersect(lengths[0], cx, cy, lengths[1], ox[1], oy[1])
-    out[1] = np.arctan2(cy - y1, cx - x1)
-    out[0] = np.arctan2(y1, x1)
+    out[1] = np.where(folded, out[1], np.arctan2(cy - y1, cx - x1))
+    out[0] = np.where(folded, out[0], np.arctan2(y1, x1))
     return out
 
 
+def _fold(out, lengths, k, folded, x, y, outer, inner, rho):
+    """Rows (not yet folded) whose joint ``k`` at ``(x, y)`` is on its reach circle get the unique
+    pose of links ``1..k``: all along ``(x, y)`` on the outer circle; on the inner one the longest
+    link along it and the others back. Returns the updated ``folded`` mask.
+    """
+    on_outer = ~folded & (rho >= outer)
+    on_inner = ~folded & ~on_outer & (inner > 0) & (rho <= inner)
+    if on_outer.any() or on_inner.any():
+        along = np.arctan2(y, x)
+        back = np.arctan2(-y, -x)
+        longest = int(np.argmax(lengths[:k]))
+        for j in range(k):
+            out[j] = np.where(on_outer, along, out[j])
+            out[j] = np.where(on_inner, along if j == longest else back, out[j])
+    return folded | on_outer | on_inner
+
+
 def _prepare_targets(lengths, outer, inner, seeds, targets, unreachable):
-    """Statuses and the targets actually swept (unreachable ones clamped, whatever the policy)."""
+    """Statuses, the targets actually swept (unreachable ones clamped, whatever the policy) and
+    their distances from the base (a clamped target's is exactly its circle's radius)."""
     tx, ty = targets[:, 0].copy(), targets[:, 1].copy()
     rho = np.hypot(tx, ty)
     tol = REACH_TOL * outer[-1]
@@ -159,7 +181,8 @@ def _prepare_targets(lengths, outer, inner, seeds, targets, unreachable):
         ex, ey = _end_effector(lengths, seeds[zero] if seeds.shape[0] > 1 else seeds)
         rad = np.full(zero.shape, inner[-1])
         tx, ty = _along(rad, _spread(ex, zero), _spread(ey, zero), zero, tx, ty)
-    return tx, ty, status
+    goal_rho = np.where(far, outer[-1], np.where(near, inner[-1], rho))
+    return tx, ty, status, goal_rho
 
 
 def _end_effector(lengths, seeds):
@@ -216,9 +239,11 @@ def sweep_numpy(lengths, seeds, targets, unreachable="nan", *, inner_check=True)
     for lo in range(0, batch, rows):
         sl = slice(lo, min(lo + rows, batch))
         chunk_seeds = seeds if seeds.shape[0] == 1 else seeds[sl]
-        tx, ty, st = _prepare_targets(lengths, outer, inner, chunk_seeds, targets[sl], unreachable)
+        prepared = _prepare_targets(lengths, outer, inner, chunk_seeds, targets[sl], unreachable)
+        tx, ty, st, goal_rho = prepared
         joint_inner = inner if inner_check else np.zeros_like(inner)
-        link_angles[sl] = _sweep_chunk(lengths, outer, joint_inner, chunk_seeds, tx, ty).T
+        swept = _sweep_chunk(lengths, outer, joint_inner, chunk_seeds, tx, ty, goal_rho)
+        link_angles[sl] = swept.T
         status[sl] = st
     link_angles[status == UNREACHABLE] = np.nan
     return link_angles, status
@@ -285,17 +310,20 @@ def sweep_python(lengths, seed, target, unreachable="nan"):
     rho = hypot(cx, cy)
     tol = REACH_TOL * outer[-1]
     far, near = rho > outer[-1] + tol, rho < inner[-1] - tol
-    status = SOLVED
+    status, goal_rho = SOLVED, rho
     if far or near:
         if not clamp:
             return [math.nan] * n, UNREACHABLE
         status, bound = CLAMPED, outer[-1] if far else inner[-1]
+        goal_rho = bound
         if rho > 0:
             scale = bound / rho
             cx, cy = cx * scale, cy * scale
         else:
             cx, cy = _along_py(bound, ox[n], oy[n])
     out = [0.0] * n
+    if _fold_py(out, lengths, n, cx, cy, outer[-1], inner[-1], goal_rho):
+        return out, status
     for k in range(n - 1, 1, -1):
         step = lengths[k]
         dx, dy = ox[k] - cx, oy[k] - cy
@@ -309,11 +337,26 @@ def sweep_python(lengths, seed, target, unreachable="nan"):
             radius = outer[k - 1] if rho > outer[k - 1] else inner[k - 1]
             nx, ny = _intersect_py(radius, cx, cy, step, ox[k], oy[k])
         out[k] = math.atan2(cy - ny, cx - nx)
+        if _fold_py(out, lengths, k, nx, ny, outer[k - 1], inner[k - 1], rho):
+            return out, status
         cx, cy = nx, ny
     x1, y1 = _intersect_py(lengths[0], cx, cy, lengths[1], ox[1], oy[1])
     out[1] = math.atan2(cy - y1, cx - x1)
     out[0] = math.atan2(y1, x1)
     return out, status
+
+
+def _fold_py(out, lengths, k, x, y, outer, inner, rho):
+    """Scalar twin of :func:`_fold` (``rho``: the distance that decided the placement): whether
+    joint ``k`` was put on a reach circle, with ``out`` then filled."""
+    if rho >= outer:
+        out[:k] = [math.atan2(y, x)] * k
+        return True
+    if inner > 0 and rho <= inner:
+        longest = max(range(k), key=lambda j: (lengths[j], -j))
+        out[:k] = [math.atan2(y, x) if j == longest else math.atan2(-y, -x) for j in range(k)]
+        return True
+    return False
 
 
 def manipulability_numpy(lengths, q, wrt="link"):

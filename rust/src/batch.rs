@@ -8,7 +8,7 @@ use crate::manipulability::{of_points, Wrt};
 use crate::parallel::{block_rows, for_each_block, Rows};
 use crate::shapes::{plan_inputs, pose_rows, solve_inputs, ArrayRef, PlanInputs};
 use crate::solver::RowSolver;
-use crate::sweep::{angles_or_nan, reach, solve_points, Reach, Status};
+use crate::sweep::{angles_or_nan, reach, solve_points, Status};
 use crate::validate::check_finite;
 
 /// What to do with a target outside the workspace.
@@ -321,7 +321,7 @@ fn refuse_unreachable(
 ) -> Result<()> {
     for (row, xy) in targets.chunks_exact(2).enumerate() {
         let target = Vec2::new(xy[0], xy[1]);
-        if let Reach::Outside(_) = reach(chain, chain.internal(target), Vec2::zeros()) {
+        if !reach(chain, chain.internal(target), Vec2::zeros()).reachable {
             let (inner, outer) = chain.workspace();
             return Err(Error::Unreachable {
                 arg,

@@ -6,7 +6,7 @@
 
 use crate::chain::{Chain, Vec2};
 use crate::geometry::length;
-use crate::sweep::{boundary, close, fold_with, onto_boundary, reach, Reach, Status};
+use crate::sweep::{boundary, close, fold_with, onto_boundary, reach, Status};
 
 /// Rows solved together.
 pub const LANES: usize = 4;
@@ -28,18 +28,17 @@ pub fn solve_lanes(
     // Lanes whose remaining joints are already placed (folded, unreachable or left to scalar).
     let mut done = [false; LANES];
     for lane in 0..LANES {
-        new[n][lane] = match reach(chain, targets[lane], old[lane][n]) {
-            Reach::Inside(goal) => goal,
-            Reach::Outside(nearest) if clamp => {
-                status[lane] = Some(Status::Clamped);
-                nearest
-            }
-            Reach::Outside(nearest) => {
-                (status[lane], done[lane]) = (Some(Status::Unreachable), true);
-                nearest
-            }
-        };
-        if let (false, Some(side)) = (done[lane], boundary(chain, n, new[n][lane])) {
+        let goal = reach(chain, targets[lane], old[lane][n]);
+        new[n][lane] = goal.point;
+        if !goal.reachable {
+            status[lane] = Some(if clamp {
+                Status::Clamped
+            } else {
+                Status::Unreachable
+            });
+            done[lane] = !clamp;
+        }
+        if let (false, Some(side)) = (done[lane], goal.side) {
             fold_lane(chain, n, side, new, lane);
             done[lane] = true;
         }

@@ -5,7 +5,7 @@ use crate::batch::Unreachable;
 use crate::chain::{Chain, Vec2};
 use crate::error::{Error, Result};
 use crate::shapes::ArrayRef;
-use crate::sweep::{link_angles, reach, solve_points, Reach, Status};
+use crate::sweep::{link_angles, reach, solve_points, Status};
 use crate::validate::{check_finite, shape_error};
 
 /// The solution of one target.
@@ -40,16 +40,14 @@ pub fn solve_one(
     let goal = chain.internal(user_goal);
     let mut old = vec![Vec2::zeros(); n + 1];
     chain.joint_points(seed.data, &mut old);
-    if policy == Unreachable::Raise {
-        if let Reach::Outside(_) = reach(chain, goal, old[n]) {
-            return Err(Error::Unreachable {
-                arg: "target",
-                index: String::new(),
-                distance: user_goal.x.hypot(user_goal.y),
-                inner: chain.workspace().0,
-                outer: chain.workspace().1,
-            });
-        }
+    if policy == Unreachable::Raise && !reach(chain, goal, old[n]).reachable {
+        return Err(Error::Unreachable {
+            arg: "target",
+            index: String::new(),
+            distance: user_goal.x.hypot(user_goal.y),
+            inner: chain.workspace().0,
+            outer: chain.workspace().1,
+        });
     }
     let mut new = vec![Vec2::zeros(); n + 1];
     let status = solve_points(chain, &old, goal, policy == Unreachable::Clamp, &mut new);

@@ -23,18 +23,22 @@ pub enum Status {
     Unreachable = 2,
 }
 
-/// Where a target lies with respect to the workspace annulus `r_n <= |t| <= R_n`.
+/// What a target becomes: the point to solve for, whether the target was reachable, and the
+/// reach circle that point is on, if any.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Reach {
-    /// Reachable; the point to solve for (the target, or its projection onto the boundary if it
-    /// was within [`REACH_TOLERANCE`] outside).
-    Inside(Vec2),
-    /// Unreachable; the nearest workspace point (toward `toward` when `t = 0`).
-    Outside(Vec2),
+pub struct Goal {
+    /// The target, or the nearest workspace point if it is outside (or within
+    /// [`REACH_TOLERANCE`] outside, then counted as reachable).
+    pub point: Vec2,
+    /// Whether the target is in the workspace (to the tolerance).
+    pub reachable: bool,
+    /// The circle of the annulus `point` is on. A projected point is on it by construction,
+    /// whatever the rounding of its coordinates.
+    pub side: Option<Boundary>,
 }
 
 /// Classifies `target`; `toward` picks the direction to clamp a target at the origin.
-pub fn reach(chain: &Chain, target: Vec2, toward: Vec2) -> Reach {
+pub fn reach(chain: &Chain, target: Vec2, toward: Vec2) -> Goal {
     let n = chain.n();
     let (inner, outer) = (chain.inner(n), chain.outer(n));
     let slack = REACH_TOLERANCE * outer;
@@ -46,28 +50,26 @@ pub fn reach(chain: &Chain, target: Vec2, toward: Vec2) -> Reach {
     } else {
         target.x.hypot(target.y)
     };
-    let onto = |radius: f64| {
+    let onto = |radius: f64, side: Boundary, reachable: bool| {
         let direction = unit(target / target.amax())
             .or_else(|| unit(toward))
             .unwrap_or(Vec2::x());
-        direction * radius
+        Goal {
+            point: direction * radius,
+            reachable,
+            side: Some(side),
+        }
     };
     if distance > outer {
-        let nearest = onto(outer);
-        if distance <= outer + slack {
-            Reach::Inside(nearest)
-        } else {
-            Reach::Outside(nearest)
-        }
+        onto(outer, Boundary::Outer, distance <= outer + slack)
     } else if distance < inner {
-        let nearest = onto(inner);
-        if distance >= inner - slack {
-            Reach::Inside(nearest)
-        } else {
-            Reach::Outside(nearest)
-        }
+        onto(inner, Boundary::Inner, distance >= inner - slack)
     } else {
-        Reach::Inside(target)
+        Goal {
+            point: target,
+            reachable: true,
+            side: boundary(chain, n, target),
+        }
     }
 }
 
@@ -99,13 +101,14 @@ pub fn solve_points(
 ) -> Status {
     let n = chain.n();
     debug_assert!(old.len() == n + 1 && new.len() == n + 1);
-    let (goal, status) = match reach(chain, target, old[n]) {
-        Reach::Inside(goal) => (goal, Status::Solved),
-        Reach::Outside(nearest) if clamp => (nearest, Status::Clamped),
-        Reach::Outside(_) => return Status::Unreachable,
+    let goal = reach(chain, target, old[n]);
+    let status = match (goal.reachable, clamp) {
+        (true, _) => Status::Solved,
+        (false, true) => Status::Clamped,
+        (false, false) => return Status::Unreachable,
     };
-    new[n] = goal;
-    match boundary(chain, n, goal) {
+    new[n] = goal.point;
+    match goal.side {
         Some(side) => fold(chain, n, side, new),
         None => sweep_from(chain, n - 1, old, new),
     }

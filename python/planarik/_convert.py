@@ -8,6 +8,7 @@ the argument and the first bad index.
 from __future__ import annotations
 
 import numbers
+import operator
 from typing import Any
 
 import numpy as np
@@ -65,3 +66,14 @@ def check_option(name: str, value: Any) -> str:
     if not isinstance(value, str):
         raise InvalidInputError(f"{name}: expected a string, got {value!r}")
     return value
+
+
+def positive_int(name: str, value: Any) -> int:
+    """``value`` as an integer >= 1 (not a bool), or an error naming ``name``."""
+    try:
+        count = operator.index(value)
+    except TypeError:
+        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}") from None
+    if isinstance(value, bool) or count < 1:
+        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}")
+    return count

@@ -13,13 +13,13 @@ the angles a motor sees, with differences wrapped to ``(-pi, pi]`` so that a ste
 from __future__ import annotations
 
 import math
-import operator
 from dataclasses import dataclass
 
 import numpy as np
 
 import planarik
 
+from ._convert import positive_int
 from .errors import InvalidInputError
 
 __all__ = ["Comparison", "SeedingSummary", "compare", "is_closed", "repeat_loop", "wrap_angle"]
@@ -156,7 +156,7 @@ def compare(arm, q0, path, seedings=SEEDINGS, loops=5, *, unreachable="nan") -> 
         so the same point gives the same configuration on every loop.
     """
     names = _check_seedings(seedings)
-    n_loops = _check_loops(loops)
+    n_loops = positive_int("loops", loops)
     if not hasattr(arm, "plan"):
         arm = planarik.PlanarArm(arm)
     plans = {s: arm.plan(q0, path, seeding=s, unreachable=unreachable) for s in names}
@@ -280,16 +280,6 @@ def _check_seedings(seedings):
     if len(set(names)) != len(names):
         raise InvalidInputError(f"seedings must not repeat a seeding, got {names}")
     return names
-
-
-def _check_loops(loops):
-    try:
-        k = operator.index(loops)
-    except TypeError:
-        raise InvalidInputError(f"loops must be an integer >= 1, got {loops!r}") from None
-    if isinstance(loops, bool) or k < 1:
-        raise InvalidInputError(f"loops must be an integer >= 1, got {loops!r}")
-    return k
 
 
 def _markdown_rows(loops, closed):

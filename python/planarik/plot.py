@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import math
 import operator
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 import planarik
 
+from ._convert import positive_int
+from ._files import write_atomically
 from .errors import InvalidInputError, PlanarikError, ShapeError
 
 __all__ = [
@@ -85,7 +85,7 @@ def plot_plan(plan, ax=None, every=1):
     -------
     matplotlib.figure.Figure
     """
-    step = _positive_int("every", every)
+    step = positive_int("every", every)
     fig, ax = _figure_and_axes(ax, SQUARE)
     status = np.asarray(plan.status)
     m = status.size
@@ -337,7 +337,7 @@ def animate(plan, filename, fps=10, *, dpi=100):
     frames = np.asarray(plan.status).size
     anim = animation.FuncAnimation(fig, update, frames=frames, repeat=False, blit=False)
     try:
-        _write_atomically(out, lambda tmp: anim.save(tmp, writer=writer, dpi=dpi))
+        write_atomically(out, lambda tmp: anim.save(tmp, writer=writer, dpi=dpi))
     finally:
         _pyplot().close(fig)
     return out
@@ -352,7 +352,7 @@ def save(fig, path, dpi=100):
     """
     out = Path(path)
     fmt = out.suffix.lstrip(".").lower() or None
-    _write_atomically(out, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
+    write_atomically(out, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
     return out
 
 
@@ -448,27 +448,6 @@ def _writer(animation, suffix, fps):
     raise InvalidInputError(f"filename must end in .gif or .mp4, got {suffix or 'no suffix'!r}")
 
 
-def _write_atomically(out, write):
-    """Call ``write(tmp)`` on a temporary file beside ``out`` and move it into place."""
-    folder = out.parent if str(out.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=out.suffix, dir=folder)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes the file private; give it the usual mode
-        os.replace(tmp, out)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _umask():
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 # --- data helpers -------------------------------------------------------------------------------
 
 
@@ -540,16 +519,6 @@ def _check_indices(plan, indices):
 def _last_with_configuration(status):
     ok = np.flatnonzero(status != planarik.STATUS_UNREACHABLE)
     return int(ok[-1]) if ok.size else None
-
-
-def _positive_int(name, value):
-    try:
-        k = operator.index(value)
-    except TypeError:
-        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}") from None
-    if isinstance(value, bool) or k < 1:
-        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}")
-    return k
 
 
 def _positive_float(name, value):

@@ -3,15 +3,13 @@
 Every input is read and checked before any solving, so a bad file costs nothing and leaves
 nothing behind; the output is written to a temporary file beside ``--out`` and moved into place
 only when complete. The file and argument helpers below the command (``load_array``,
-``output_path``, ``write_atomically``, ...) are shared with ``planarik plan``.
+``output_path``, ...) are shared with ``planarik plan``.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 import warnings
 import zipfile
 from pathlib import Path
@@ -20,6 +18,7 @@ import numpy as np
 
 import planarik
 
+from .._files import write_atomically
 from ..errors import PlanarikError
 
 DEFAULT_CHUNK = 100_000
@@ -82,7 +81,7 @@ def _run(args) -> int:
     _check_targets(targets, args.targets)
     seeds = _check_seeds(seeds, args.seeds, arm.n, targets.shape[0])
     result = _solve_in_chunks(arm, seeds, targets, args)
-    write_atomically(out, lambda f: np.savez(f, **result))
+    write_atomically(out, lambda tmp: np.savez(tmp, **result))
     counts = np.bincount(result["status"], minlength=3)
     print(
         f"solved {counts[0]}, clamped {counts[1]}, unreachable {counts[2]} "
@@ -249,28 +248,3 @@ def output_path(filename, suffixes, option="--out"):
     if not folder.is_dir():
         raise InputFileError(f"{option} {filename}: folder {folder} does not exist")
     return out
-
-
-def write_atomically(out, write):
-    """Call ``write(f)`` on a binary temporary file beside ``out``; move it into place when done.
-
-    A failure (or Ctrl-C) part-way leaves neither a partial ``out`` nor the temporary file.
-    """
-    out = Path(out)
-    folder = out.parent if str(out.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes the file private; give it the usual mode
-        os.replace(tmp, out)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _umask():
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask

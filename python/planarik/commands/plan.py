@@ -20,6 +20,7 @@ import numpy as np
 import planarik
 
 from .. import paths
+from .._files import write_atomically
 from ..compare import compare
 from ..errors import InvalidInputError, PlanarikError
 from .batch import (
@@ -30,7 +31,6 @@ from .batch import (
     load_array,
     output_path,
     positive_int,
-    write_atomically,
 )
 
 DEFAULT_STEPS = 10
@@ -102,7 +102,7 @@ def _run(args) -> int:
     comparison = compare(arm, q0, path, seedings, args.loops, unreachable=args.unreachable)
     print(comparison.to_markdown())
     if args.out:
-        write_atomically(outputs["out"], lambda f: _write_plans(comparison, outputs["out"], f))
+        write_atomically(outputs["out"], lambda tmp: _write_plans(comparison, outputs["out"], tmp))
         _note(f"wrote {args.out}")
     if args.plot:
         _write_figure(comparison, outputs["plot"])
@@ -176,14 +176,14 @@ def _write_figure(comparison, target):
 # --- --out formats ------------------------------------------------------------------------------
 
 
-def _write_plans(comparison, target, f):
+def _write_plans(comparison, target, path):
     suffix = Path(target).suffix.lower()
     if suffix == ".npz":
-        np.savez(f, **_plan_arrays(comparison))
+        np.savez(path, **_plan_arrays(comparison))
     elif suffix == ".json":
-        f.write(json.dumps(_plan_json(comparison), indent=1, allow_nan=False).encode())
+        Path(path).write_text(json.dumps(_plan_json(comparison), indent=1, allow_nan=False))
     else:
-        f.write(_plan_csv(comparison).encode())
+        Path(path).write_text(_plan_csv(comparison))
 
 
 def _plan_arrays(comparison):

@@ -5,7 +5,9 @@ across an unreachable point, angle conversions and the read-only arm.
 
 from __future__ import annotations
 
+import sys
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -419,3 +421,42 @@ def test_the_arms_lengths_are_a_read_only_copy():
     assert arm.lengths.dtype == np.float64
     assert arm.n == N and arm.reach == (0.0, 15.0)
     assert planarik.PlanarArm([1, 2]).lengths.dtype == np.float64
+
+
+@pytest.mark.timeout(120)
+def test_the_gil_is_released_while_the_core_works():
+    # A worker reads how far a counting main thread has got just before and just after one long
+    # solve. Were the GIL held for the job, the main thread could count only while the worker
+    # runs Python around the call: a few switch intervals at most. Released, it counts through
+    # the whole job. The bound compares counts, measured against the main thread's own pace.
+    switch = 0.0005
+    previous = sys.getswitchinterval()
+    sys.setswitchinterval(switch)
+    try:
+        pace = count_for(0.05) / 0.05  # iterations per second of the counting loop
+        held_bound = pace * 20 * switch  # generous: twenty switch intervals
+        targets = random_targets(4_000_000, 21)
+        counter, seen = [0], {}
+
+        def work() -> None:
+            seen["before"] = counter[0]
+            planarik.solve_batch(L, Q0, targets, unreachable="clamp", threads=1)
+            seen["after"] = counter[0]
+
+        worker = threading.Thread(target=work)
+        worker.start()
+        while worker.is_alive():
+            counter[0] += 1
+        worker.join(timeout=110)
+    finally:
+        sys.setswitchinterval(previous)
+    progress = seen["after"] - seen["before"]
+    assert progress > 10 * held_bound, (progress, held_bound)
+
+
+def count_for(seconds: float) -> int:
+    """How many iterations of a counting loop like the test's run in ``seconds``."""
+    count, end = 0, time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        count += 1
+    return count

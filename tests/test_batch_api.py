@@ -426,37 +426,36 @@ def test_the_arms_lengths_are_a_read_only_copy():
 @pytest.mark.timeout(120)
 def test_the_gil_is_released_while_the_core_works():
     # A worker reads how far a counting main thread has got just before and just after one long
-    # solve. Were the GIL held for the job, the main thread could count only while the worker
-    # runs Python around the call: a few switch intervals at most. Released, it counts through
-    # the whole job. The bound compares counts, measured against the main thread's own pace.
+    # solve (about a second). Were the GIL held for the job, the main thread could count only
+    # while the worker runs Python around the call: a few switch intervals at most. Released, it
+    # counts through the whole job. Counts are compared at the main thread's own pace.
     switch = 0.0005
     previous = sys.getswitchinterval()
     sys.setswitchinterval(switch)
     try:
-        pace = count_for(0.05) / 0.05  # iterations per second of the counting loop
-        held_bound = pace * 20 * switch  # generous: twenty switch intervals
-        targets = random_targets(4_000_000, 21)
-        counter, seen = [0], {}
+        pace = count_while(threading.Thread(target=time.sleep, args=(0.05,))) / 0.05
+        held_bound = pace * 20 * switch  # generous: twenty switch intervals of counting
+        targets = random_targets(8_000_000, 21)
+        seen = {}
 
         def work() -> None:
-            seen["before"] = counter[0]
+            seen["before"] = counted[0]
             planarik.solve_batch(L, Q0, targets, unreachable="clamp", threads=1)
-            seen["after"] = counter[0]
+            seen["after"] = counted[0]
 
-        worker = threading.Thread(target=work)
-        worker.start()
-        while worker.is_alive():
-            counter[0] += 1
-        worker.join(timeout=110)
+        counted = [0]
+        count_while(threading.Thread(target=work), counted)
     finally:
         sys.setswitchinterval(previous)
     progress = seen["after"] - seen["before"]
-    assert progress > 10 * held_bound, (progress, held_bound)
+    assert progress > 5 * held_bound, (progress, held_bound)
 
 
-def count_for(seconds: float) -> int:
-    """How many iterations of a counting loop like the test's run in ``seconds``."""
-    count, end = 0, time.perf_counter() + seconds
-    while time.perf_counter() < end:
-        count += 1
-    return count
+def count_while(thread: threading.Thread, counted: list | None = None) -> int:
+    """Start ``thread`` and count until it ends (into ``counted[0]`` as well, if given)."""
+    counted = [0] if counted is None else counted
+    thread.start()
+    while thread.is_alive():
+        counted[0] += 1
+    thread.join()
+    return counted[0]

@@ -25,6 +25,7 @@ from .batch import (
     plan_batch,
     solve_batch,
 )
+from .compare import Comparison, SeedingSummary, Summary, compare
 from .errors import (
     InvalidDTypeError,
     InvalidInputError,
@@ -48,11 +49,25 @@ __all__ = [
     "SolveBatchResult",
     "UnreachableTargetError",
     "__version__",
+    "Comparison",
+    "SeedingSummary",
+    "Summary",
+    "compare",
     "forward_kinematics",
     "manipulability",
     "paths",
+    "plot",
     "plan_batch",
     "solve_batch",
     "to_joint_angles",
     "to_link_angles",
 ]
+
+
+def __getattr__(name: str):
+    # planarik.plot on first use: it is the one module that needs matplotlib (the plot extra).
+    if name == "plot":
+        import importlib
+
+        return importlib.import_module(".plot", __name__)
+    raise AttributeError(f"module 'planarik' has no attribute {name!r}")

@@ -39,16 +39,6 @@ def check_shape(name: str, array: np.ndarray, expected: tuple[int, ...]) -> None
         raise ShapeError(f"{name}: expected shape {expected}, got {array.shape}")
 
 
-def check_finite(name: str, array: np.ndarray) -> None:
-    """Fails on the first NaN or infinity of ``array``, naming its index."""
-    bad = ~np.isfinite(array)
-    if bad.any():
-        index = [int(i) for i in np.argwhere(bad)[0]]
-        raise InvalidInputError(
-            f"{name}: entry {index} is {array[tuple(index)]}; every entry must be finite"
-        )
-
-
 def check_threads(threads: Any) -> int | None:
     """``threads`` as the core wants it: None (all cores) or an integer in 1..MAX_THREADS."""
     if threads is None:

@@ -29,6 +29,7 @@ def plan_batch(
     seeding: str = "initial",
     unreachable: str = "nan",
     threads: int | None = None,
+    one_path: bool = False,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
 def manipulability(
     lengths: npt.NDArray[np.float64],

@@ -3,32 +3,26 @@
 from __future__ import annotations
 
 import os
-import tempfile
+import secrets
 from pathlib import Path
 from typing import Callable
 
 
 def write_atomically(out: str | os.PathLike, write: Callable[[str], object]) -> Path:
-    """Call ``write(tmp)`` on a temporary path beside ``out`` (same suffix), then move it there.
+    """Call ``write(tmp)`` on a new temporary path beside ``out`` (same suffix), then move it there.
 
-    A failure (or Ctrl-C) part-way leaves neither a partial ``out`` nor the temporary file.
+    The temporary file is created like any new file (mode 0o666 less the umask), so the result
+    has the usual permissions. A failure (or Ctrl-C) part-way leaves neither a partial ``out``
+    nor the temporary file.
     """
     out = Path(out)
-    folder = out.parent if str(out.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=out.suffix, dir=folder)
-    os.close(fd)
+    tmp = out.with_name(f".{out.name}.{secrets.token_hex(6)}{out.suffix}")
+    os.close(os.open(tmp, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
     try:
-        write(tmp)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes the file private; give it the usual mode
+        write(str(tmp))
         os.replace(tmp, out)
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        if tmp.exists():
+            tmp.unlink()
         raise
     return out
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask

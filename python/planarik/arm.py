@@ -1,7 +1,8 @@
 """The object API: a planar arm that solves one target or plans one path.
 
-:class:`PlanarArm` is a thin layer over :mod:`planarik.batch`: one target is a batch of one, one
-path a batch of one path, so there is one code path for every solve.
+:class:`PlanarArm` is a thin layer over the core: one path is a batch of one path
+(``plan_batch``); one target goes to the core's single-target entry, which runs the same row
+solve as ``solve_batch`` without the batch machinery (its fixed cost per call is what matters).
 """
 
 from __future__ import annotations
@@ -12,9 +13,9 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _core
-from ._convert import as_float_array, check_finite, check_option, check_shape
+from ._convert import as_float_array, check_option, check_shape
 from .angles import to_joint_angles
-from .batch import STATUS_UNREACHABLE, forward_kinematics, plan_batch
+from .batch import STATUS_UNREACHABLE, forward_kinematics
 from .errors import ShapeError
 
 
@@ -176,9 +177,16 @@ class PlanarArm:
         check_shape("q0", q0, (self.n,))
         if path.ndim != 2 or path.shape[1] != 2:
             raise ShapeError(f"path: expected shape (M, 2), got {path.shape}")
-        check_finite("q0", q0)
-        check_finite("path", path)
-        q, m, status = plan_batch(self._lengths, q0, path, seeding=seeding, unreachable=unreachable)
+        # plan_batch's core, told that its paths are the one `path` (for its error messages).
+        q, m, status = _core.plan_batch(
+            self._lengths,
+            q0,
+            path,
+            check_option("seeding", seeding),
+            check_option("unreachable", unreachable),
+            None,
+            True,
+        )
         q, m, status = q[0], m[0], status[0]
         points = np.full((len(path), self.n + 1, 2), np.nan)
         solved = status != STATUS_UNREACHABLE

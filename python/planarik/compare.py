@@ -22,7 +22,15 @@ import planarik
 from ._convert import positive_int
 from .errors import InvalidInputError
 
-__all__ = ["Comparison", "SeedingSummary", "compare", "is_closed", "repeat_loop", "wrap_angle"]
+__all__ = [
+    "Comparison",
+    "SeedingSummary",
+    "Summary",
+    "compare",
+    "is_closed",
+    "repeat_loop",
+    "wrap_angle",
+]
 
 SEEDINGS = ("initial", "previous")
 # A path is closed when its ends agree to this fraction of the arm's outer reach.
@@ -84,6 +92,28 @@ class SeedingSummary:
         return f"{self.solved} / {self.clamped} / {self.unreachable}"
 
 
+class Summary(dict):
+    """Seeding to its :class:`SeedingSummary`, in the order the seedings were given, with
+    :meth:`to_markdown` to print them side by side."""
+
+    def __init__(self, rows: dict, *, loops: int, closed: bool) -> None:
+        super().__init__(rows)
+        self.loops = loops
+        self.closed = closed
+
+    def to_markdown(self, digits: int = 4) -> str:
+        """A markdown table, one row per metric and one column per seeding."""
+        cols = list(self.values())
+        lines = [
+            "| metric | " + " | ".join(s.seeding for s in cols) + " |",
+            "|---|" + "---:|" * len(cols),
+        ]
+        for label, field in _markdown_rows(self.loops, self.closed):
+            cells = [_format_cell(getattr(s, field), digits) for s in cols]
+            lines.append(f"| {label} | " + " | ".join(cells) + " |")
+        return "\n".join(lines)
+
+
 @dataclass(frozen=True)
 class Comparison:
     """Plans of one path with several seedings, and their summaries.
@@ -100,8 +130,9 @@ class Comparison:
         Loops used for the drift of a closed path.
     plans : dict of str to Plan
         Seeding to its plan of ``path``.
-    summary : dict of str to SeedingSummary
-        Seeding to its summary, in the order the seedings were given.
+    summary : Summary
+        Seeding to its summary, in the order the seedings were given; ``summary.to_markdown()``
+        is the table.
     loop_plans : dict of str to Plan
         For a closed path, seeding to its plan of the path repeated ``loops`` times
         (``1 + loops * (M - 1)`` points; loop ``k`` ends at point ``k * (M - 1)``); empty for an
@@ -114,21 +145,12 @@ class Comparison:
     closed: bool
     loops: int
     plans: dict
-    summary: dict
+    summary: Summary
     loop_plans: dict
 
     def to_markdown(self, digits: int = 4) -> str:
-        """A markdown table, one row per metric and one column per seeding."""
-        rows = _markdown_rows(self.loops, self.closed)
-        cols = list(self.summary.values())
-        lines = [
-            "| metric | " + " | ".join(s.seeding for s in cols) + " |",
-            "|---|" + "---:|" * len(cols),
-        ]
-        for label, field in rows:
-            cells = [_format_cell(getattr(s, field), digits) for s in cols]
-            lines.append(f"| {label} | " + " | ".join(cells) + " |")
-        return "\n".join(lines)
+        """The summary's markdown table (see :meth:`Summary.to_markdown`)."""
+        return self.summary.to_markdown(digits)
 
 
 def compare(arm, q0, path, seedings=SEEDINGS, loops=5, *, unreachable="nan") -> Comparison:
@@ -178,7 +200,7 @@ def compare(arm, q0, path, seedings=SEEDINGS, loops=5, *, unreachable="nan") -> 
         closed=closed,
         loops=n_loops,
         plans=plans,
-        summary=summary,
+        summary=Summary(summary, loops=n_loops, closed=closed),
         loop_plans=loop_plans,
     )
 
@@ -219,7 +241,7 @@ def _summarise(plan, seeding, drifts) -> SeedingSummary:
         manipulability_joint_min=_stat(np.min, m_joint[has_q]),
         manipulability_joint_end=float(m_joint[-1]),
         max_joint_step=_stat(np.max, np.abs(steps)),
-        joint_path_length=float(np.linalg.norm(steps, axis=1).sum()),
+        joint_path_length=_stat(np.sum, np.linalg.norm(steps, axis=1)),
         max_end_effector_error=_end_effector_error(plan, status == planarik.STATUS_SOLVED),
         drift=drifts[-1] if drifts else None,
         drift_per_loop=tuple(drifts),

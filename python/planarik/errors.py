@@ -37,7 +37,8 @@ class UnreachableTargetError(PlanarikError, ValueError):
     Attributes
     ----------
     index : str or None
-        The target's index in its array, e.g. ``"[3]"`` or ``"[0, 7]"``.
+        The target's index in its array, e.g. ``"[3]"`` or ``"[0, 7]"``; None for the single
+        target of ``PlanarArm.solve``.
     distance : float or None
         ``|t|``, the target's distance from the base.
     inner, outer : float or None

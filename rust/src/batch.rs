@@ -6,7 +6,7 @@ use crate::chain::{Chain, Vec2};
 use crate::error::{format_index, Error, Result};
 use crate::manipulability::{of_points, Wrt};
 use crate::parallel::{block_rows, for_each_block, Rows};
-use crate::shapes::{plan_inputs, pose_rows, solve_inputs, ArrayRef, PlanInputs};
+use crate::shapes::{plan_inputs, pose_rows, solve_inputs, ArrayRef, Broadcast, PlanInputs};
 use crate::solver::RowSolver;
 use crate::sweep::{angles_or_nan, reach, solve_points, Status};
 use crate::validate::check_finite;
@@ -59,27 +59,6 @@ impl Seeding {
                 got: format!("{other:?}"),
             }),
         }
-    }
-}
-
-/// A row-major input whose rows are either all the same (`shared`, one row stored) or one per
-/// batch row.
-#[derive(Debug, Clone, Copy)]
-pub struct Broadcast<'a> {
-    /// The stored rows, flat.
-    pub data: &'a [f64],
-    /// Entries per row.
-    pub width: usize,
-    /// One row for every batch row.
-    pub shared: bool,
-}
-
-impl<'a> Broadcast<'a> {
-    /// Row `b` of the batch.
-    #[inline]
-    pub fn row(&self, b: usize) -> &'a [f64] {
-        let start = if self.shared { 0 } else { b * self.width };
-        &self.data[start..start + self.width]
     }
 }
 

@@ -158,9 +158,12 @@ fn scale_of(total: f64) -> Result<f64> {
         return Err(Error::ReachOverflow);
     }
     let exponent = total.log2().floor() as i32;
+    // 2^exponent in two factors: for a reach below 2^-1022, 2f64.powi(exponent) is computed as
+    // 1 / 2^-exponent, which overflows to infinity and gives 0.
+    let half = exponent / 2;
     Ok(if exponent.abs() <= LIMIT {
         1.0
     } else {
-        2f64.powi(exponent)
+        2f64.powi(half) * 2f64.powi(exponent - half)
     })
 }

@@ -76,6 +76,40 @@ pub enum Error {
     ThreadPool(String),
 }
 
+impl Error {
+    /// The same error, about argument `to` where it named `from`: for an API that takes one
+    /// path (`path`) where the batch function takes many (`paths`).
+    pub fn renamed(self, from: &str, to: &'static str) -> Self {
+        let rename = |arg: &'static str| if arg == from { to } else { arg };
+        match self {
+            Error::Shape { arg, expected, got } => Error::Shape {
+                arg: rename(arg),
+                expected,
+                got,
+            },
+            Error::NonFinite { arg, index, value } => Error::NonFinite {
+                arg: rename(arg),
+                index,
+                value,
+            },
+            Error::Unreachable {
+                arg,
+                index,
+                distance,
+                inner,
+                outer,
+            } => Error::Unreachable {
+                arg: rename(arg),
+                index,
+                distance,
+                inner,
+                outer,
+            },
+            other => other,
+        }
+    }
+}
+
 /// Result with the core's error.
 pub type Result<T> = std::result::Result<T, Error>;
 

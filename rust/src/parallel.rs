@@ -106,7 +106,10 @@ fn split_and_run<O: SplitRows, F: Fn(usize, O) + Sync>(
     );
 }
 
-/// The pools built so far, by size.
+/// How many pools (of distinct sizes) are kept for later calls.
+const KEPT_POOLS: usize = 4;
+
+/// The pools built so far, by size, oldest first.
 type Pools = Vec<(usize, Arc<ThreadPool>)>;
 
 /// A pool of `k` threads, built once per size and kept: building one costs far more than a
@@ -126,6 +129,10 @@ fn pool(k: usize) -> Result<Arc<ThreadPool>> {
         .build()
         .map_err(|e| Error::ThreadPool(e.to_string()))?;
     let built = Arc::new(built);
+    // Keep a few sizes: a caller sweeping over thread counts must not pile up idle threads.
+    if pools.len() >= KEPT_POOLS {
+        pools.remove(0);
+    }
     pools.push((k, Arc::clone(&built)));
     Ok(built)
 }

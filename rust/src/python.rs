@@ -101,7 +101,8 @@ fn to_pyerr(py: Python<'_>, error: Error) -> PyErr {
             ..
         } => {
             return exception_with(py, "UnreachableTargetError", message, |kwargs| {
-                kwargs.set_item("index", index)?;
+                // A single target has no index.
+                kwargs.set_item("index", (!index.is_empty()).then_some(index))?;
                 kwargs.set_item("distance", distance)?;
                 kwargs.set_item("inner", inner)?;
                 kwargs.set_item("outer", outer)
@@ -155,7 +156,10 @@ fn solve_batch<'py>(
 }
 
 #[pyfunction]
-#[pyo3(signature = (lengths, q0, paths, seeding = "initial", unreachable = "nan", threads = None))]
+#[pyo3(signature = (
+    lengths, q0, paths, seeding = "initial", unreachable = "nan", threads = None, one_path = false
+))]
+#[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
 fn plan_batch<'py>(
     py: Python<'py>,
     lengths: F64Array<'py>,
@@ -164,14 +168,23 @@ fn plan_batch<'py>(
     seeding: &str,
     unreachable: &str,
     threads: Option<i64>,
+    one_path: bool,
 ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
     let chain = chain_of(py, &lengths)?;
     let seeding = Seeding::parse(seeding).map_err(|e| to_pyerr(py, e))?;
     let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
     let threads = threads_of(py, threads)?;
     let (q0, paths) = (borrow(py, "q0", &q0)?, borrow(py, "paths", &paths)?);
+    // `PlanarArm.plan` takes one `path`: its errors should say so.
     let planned = detached(py, || {
-        batch::plan_batch(&chain, q0, paths, seeding, policy, threads)
+        let planned = batch::plan_batch(&chain, q0, paths, seeding, policy, threads);
+        planned.map_err(|e| {
+            if one_path {
+                e.renamed("paths", "path")
+            } else {
+                e
+            }
+        })
     })?;
     let (batch, points) = (planned.batch, planned.points);
     Ok((

@@ -1,7 +1,6 @@
 //! Shapes of the batch inputs: which arrays are shared by all rows, how many rows and points
 //! there are, and the error that names the argument when a shape does not fit.
 
-use crate::batch::Broadcast;
 use crate::error::Result;
 use crate::validate::{format_shape, shape_error};
 
@@ -50,6 +49,27 @@ impl<'a> ArrayRef<'a> {
         } else {
             Err(shape_error(arg, expected, self.shape))
         }
+    }
+}
+
+/// A row-major input whose rows are either all the same (`shared`, one row stored) or one per
+/// batch row.
+#[derive(Debug, Clone, Copy)]
+pub struct Broadcast<'a> {
+    /// The stored rows, flat.
+    pub data: &'a [f64],
+    /// Entries per row.
+    pub width: usize,
+    /// One row for every batch row.
+    pub shared: bool,
+}
+
+impl<'a> Broadcast<'a> {
+    /// Row `b` of the batch.
+    #[inline]
+    pub fn row(&self, b: usize) -> &'a [f64] {
+        let start = if self.shared { 0 } else { b * self.width };
+        &self.data[start..start + self.width]
     }
 }
 

@@ -45,14 +45,6 @@ pub fn unravel(mut flat: usize, shape: &[usize]) -> Vec<usize> {
     index
 }
 
-/// The number of rows of an array that must be `(rows, width)`.
-pub fn rows_of(arg: &'static str, shape: &[usize], width: usize, expected: &str) -> Result<usize> {
-    match shape {
-        [rows, w] if *w == width => Ok(*rows),
-        _ => Err(shape_error(arg, expected, shape)),
-    }
-}
-
 /// Checks a thread count: `None` means all cores, otherwise at least one.
 pub fn check_threads(threads: Option<i64>) -> Result<Option<usize>> {
     match threads {

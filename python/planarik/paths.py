@@ -20,11 +20,11 @@ resample : any user path resampled at equal arc length.
 from __future__ import annotations
 
 import math
-import operator
 
 import numpy as np
 
-from .errors import InvalidDTypeError, InvalidInputError, ShapeError
+from ._convert import as_float_array, positive_int
+from .errors import InvalidInputError, ShapeError
 
 __all__ = ["arc", "circle", "polyline", "resample", "segment", "slope_line"]
 
@@ -254,18 +254,8 @@ def _steps_for_spacing(length, spacing):
 # --- argument checks ----------------------------------------------------------------------------
 
 
-def _numeric_array(name, value):
-    try:
-        arr = np.asarray(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidDTypeError(f"{name} must be numeric: {exc}") from None
-    if arr.dtype.kind not in "iuf":
-        raise InvalidDTypeError(f"{name} must be a real number array, got dtype {arr.dtype}")
-    return arr.astype(np.float64, copy=False)
-
-
 def _point(name, value):
-    p = _numeric_array(name, value)
+    p = as_float_array(name, value)
     if p.shape != (2,):
         raise ShapeError(f"{name} must have shape (2,), got {p.shape}")
     if not np.isfinite(p).all():
@@ -274,7 +264,7 @@ def _point(name, value):
 
 
 def _waypoints(name, value):
-    w = _numeric_array(name, value)
+    w = as_float_array(name, value)
     if w.ndim != 2 or w.shape[1] != 2:
         raise ShapeError(f"{name} must have shape (K, 2), got {w.shape}")
     if w.shape[0] < 2:
@@ -287,7 +277,7 @@ def _waypoints(name, value):
 
 
 def _finite_scalar(name, value):
-    arr = _numeric_array(name, value)
+    arr = as_float_array(name, value)
     if arr.ndim != 0:
         raise ShapeError(f"{name} must be a scalar, got shape {arr.shape}")
     x = float(arr)
@@ -304,14 +294,7 @@ def _radius(value):
 
 
 def _steps(name, value):
-    if isinstance(value, (bool, np.bool_)):
-        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}")
-    try:
-        n = operator.index(value)
-    except TypeError:
-        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}") from None
-    if n < 1:
-        raise InvalidInputError(f"{name} must be an integer >= 1, got {n}")
+    n = positive_int(name, value)
     if n + 1 > MAX_POINTS:
         raise InvalidInputError(f"{name}={n} gives more than {MAX_POINTS} points")
     return n

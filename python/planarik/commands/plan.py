@@ -23,7 +23,7 @@ from .. import paths
 from .._files import write_atomically
 from ..compare import compare
 from ..errors import InvalidInputError, PlanarikError
-from .batch import (
+from ._common import (
     InputFileError,
     check_finite,
     fail,

@@ -27,6 +27,10 @@ PYTEST = "-q -p no:cacheprovider --benchmark-enable --benchmark-disable-gc".spli
 def run_suite(quick: bool, out: Path) -> None:
     """Run ``benches/`` with benchmarking enabled, writing pytest-benchmark JSON to ``out``."""
     env = dict(os.environ)
+    # Idle worker threads must not spin: numba's OpenMP layer and OpenBLAS busy-wait after each
+    # parallel call by default, taking a core from whatever is measured next.
+    env.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")
     if quick:
         env.pop("PLANARIK_BENCH_FULL", None)
     else:

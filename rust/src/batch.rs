@@ -94,8 +94,38 @@ pub fn solve_batch(
     policy: Unreachable,
     threads: Option<usize>,
 ) -> Result<Solved> {
+    let (_, batch) = solve_inputs(chain.n(), seeds, targets)?;
+    let mut out = Solved {
+        link_angles: vec![0.0; batch * chain.n()],
+        status: vec![0; batch],
+    };
+    solve_batch_into(
+        chain,
+        seeds,
+        targets,
+        policy,
+        threads,
+        &mut out.link_angles,
+        &mut out.status,
+    )?;
+    Ok(out)
+}
+
+/// [`solve_batch`] into buffers the caller owns: `link_angles` `(B, n)` and `status` `(B,)`, row
+/// major (the binding hands numpy's own arrays, so results need no copy).
+pub fn solve_batch_into(
+    chain: &Chain,
+    seeds: ArrayRef<'_>,
+    targets: ArrayRef<'_>,
+    policy: Unreachable,
+    threads: Option<usize>,
+    link_angles: &mut [f64],
+    status: &mut [u8],
+) -> Result<()> {
     let n = chain.n();
     let (seeds_rows, batch) = solve_inputs(n, seeds, targets)?;
+    check_output("link_angles", link_angles.len(), batch * n)?;
+    check_output("status", status.len(), batch)?;
     check_finite("seeds", seeds.data, seeds.shape)?;
     check_finite("targets", targets.data, targets.shape)?;
     let (seeds, targets) = (seeds_rows, targets.data);
@@ -103,14 +133,7 @@ pub fn solve_batch(
         refuse_unreachable(chain, "targets", targets, |row| vec![row])?;
     }
     let clamp = policy == Unreachable::Clamp;
-    let mut out = Solved {
-        link_angles: vec![0.0; batch * n],
-        status: vec![0; batch],
-    };
-    let buffers = (
-        Rows::new(&mut out.link_angles, n),
-        Rows::new(&mut out.status, 1),
-    );
+    let buffers = (Rows::new(link_angles, n), Rows::new(status, 1));
     // A shared seed has one key, so its joint points are computed once per block and lane.
     let seed = |row: usize| (if seeds.shared { 0 } else { row }, seeds.row(row));
     let target = |row: usize| chain.internal(Vec2::new(targets[2 * row], targets[2 * row + 1]));
@@ -120,8 +143,7 @@ pub fn solve_batch(
         solver.run(rows, seed, target, q.data, |row, code, _| {
             status.data[row - first] = code as u8;
         });
-    })?;
-    Ok(out)
+    })
 }
 
 /// Plans paths `(M, 2)` or `(B, M, 2)` from initial link angles `q0` `(n,)` or `(B, n)`,
@@ -134,15 +156,55 @@ pub fn plan_batch(
     policy: Unreachable,
     threads: Option<usize>,
 ) -> Result<Planned> {
+    let PlanInputs { batch, points, .. } = plan_inputs(chain.n(), q0, paths)?;
+    let rows = batch * points;
+    let mut out = Planned {
+        batch,
+        points,
+        link_angles: vec![0.0; rows * chain.n()],
+        manipulability: vec![0.0; rows],
+        status: vec![0; rows],
+    };
+    let buffers = PlanOut {
+        link_angles: &mut out.link_angles,
+        manipulability: &mut out.manipulability,
+        status: &mut out.status,
+    };
+    plan_batch_into(chain, q0, paths, seeding, policy, threads, buffers)?;
+    Ok(out)
+}
+
+/// Output buffers of [`plan_batch_into`], row major: `(B, M, n)`, `(B, M)` and `(B, M)`.
+#[derive(Debug)]
+pub struct PlanOut<'a> {
+    /// Link angles.
+    pub link_angles: &'a mut [f64],
+    /// Manipulability with respect to the link angles.
+    pub manipulability: &'a mut [f64],
+    /// Status codes.
+    pub status: &'a mut [u8],
+}
+
+/// [`plan_batch`] into buffers the caller owns.
+pub fn plan_batch_into(
+    chain: &Chain,
+    q0: ArrayRef<'_>,
+    paths: ArrayRef<'_>,
+    seeding: Seeding,
+    policy: Unreachable,
+    threads: Option<usize>,
+    out: PlanOut<'_>,
+) -> Result<()> {
     let n = chain.n();
     let layout = plan_inputs(n, q0, paths)?;
+    let rows = layout.batch * layout.points;
+    check_output("link_angles", out.link_angles.len(), rows * n)?;
+    check_output("manipulability", out.manipulability.len(), rows)?;
+    check_output("status", out.status.len(), rows)?;
     check_finite("q0", q0.data, q0.shape)?;
     check_finite("paths", paths.data, paths.shape)?;
     let PlanInputs {
-        q0,
-        paths,
-        batch,
-        points,
+        q0, paths, points, ..
     } = layout;
     if policy == Unreachable::Raise {
         let shared = paths.shared;
@@ -156,15 +218,8 @@ pub fn plan_batch(
         })?;
     }
     let clamp = policy == Unreachable::Clamp;
-    let mut out = Planned {
-        batch,
-        points,
-        link_angles: vec![0.0; batch * points * n],
-        manipulability: vec![0.0; batch * points],
-        status: vec![0; batch * points],
-    };
-    if out.status.is_empty() {
-        return Ok(out); // no rows: nothing to split (and chunks of width 0 do not exist)
+    if rows == 0 {
+        return Ok(()); // nothing to split (and chunks of width 0 do not exist)
     }
     let kernel = PlanKernel {
         chain,
@@ -177,28 +232,27 @@ pub fn plan_batch(
         // Every point is independent: parallel over all points of all paths.
         Seeding::Initial => {
             let buffers = (
-                Rows::new(&mut out.link_angles, n),
-                Rows::new(&mut out.manipulability, 1),
-                Rows::new(&mut out.status, 1),
+                Rows::new(out.link_angles, n),
+                Rows::new(out.manipulability, 1),
+                Rows::new(out.status, 1),
             );
             for_each_block(threads, buffers, block_rows(n + 1), |first, block| {
                 kernel.initial(first, block)
-            })?
+            })
         }
         // Each path is a chain of dependent solves: parallel over paths.
         Seeding::Previous => {
             let buffers = (
-                Rows::new(&mut out.link_angles, points * n),
-                Rows::new(&mut out.manipulability, points),
-                Rows::new(&mut out.status, points),
+                Rows::new(out.link_angles, points * n),
+                Rows::new(out.manipulability, points),
+                Rows::new(out.status, points),
             );
             let grain = block_rows(points.max(1) * (n + 1));
             for_each_block(threads, buffers, grain, |first, block| {
                 kernel.previous(first, block)
-            })?
+            })
         }
     }
-    Ok(out)
 }
 
 /// Manipulability of each pose of `q` `(..., n)` (link angles), shape `q.shape[:-1]` flat.
@@ -208,25 +262,32 @@ pub fn manipulability_batch(
     wrt: Wrt,
     threads: Option<usize>,
 ) -> Result<Vec<f64>> {
+    let mut out = vec![0.0; pose_rows(chain.n(), q.shape)?];
+    manipulability_batch_into(chain, q, wrt, threads, &mut out)?;
+    Ok(out)
+}
+
+/// [`manipulability_batch`] into a buffer the caller owns, one value per pose.
+pub fn manipulability_batch_into(
+    chain: &Chain,
+    q: ArrayRef<'_>,
+    wrt: Wrt,
+    threads: Option<usize>,
+    out: &mut [f64],
+) -> Result<()> {
     let n = chain.n();
     let rows = pose_rows(n, q.shape)?;
+    check_output("manipulability", out.len(), rows)?;
     check_finite("q", q.data, q.shape)?;
     let q = q.data;
-    let mut out = vec![0.0; rows];
-    for_each_block(
-        threads,
-        Rows::new(&mut out, 1),
-        block_rows(n + 1),
-        |first, m| {
-            let mut points = vec![Vec2::zeros(); n + 1];
-            for (r, value) in m.data.iter_mut().enumerate() {
-                let row = first + r;
-                chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
-                *value = of_points(&points, wrt) * area(chain);
-            }
-        },
-    )?;
-    Ok(out)
+    for_each_block(threads, Rows::new(out, 1), block_rows(n + 1), |first, m| {
+        let mut points = vec![Vec2::zeros(); n + 1];
+        for (r, value) in m.data.iter_mut().enumerate() {
+            let row = first + r;
+            chain.joint_points(&q[row * n..(row + 1) * n], &mut points);
+            *value = of_points(&points, wrt) * area(chain);
+        }
+    })
 }
 
 /// Joint points of each pose of `q` `(..., n)`: shape `(..., n + 1, 2)` flat.
@@ -235,15 +296,27 @@ pub fn forward_kinematics_batch(
     q: ArrayRef<'_>,
     threads: Option<usize>,
 ) -> Result<Vec<f64>> {
+    let mut out = vec![0.0; pose_rows(chain.n(), q.shape)? * 2 * (chain.n() + 1)];
+    forward_kinematics_batch_into(chain, q, threads, &mut out)?;
+    Ok(out)
+}
+
+/// [`forward_kinematics_batch`] into a buffer the caller owns, `2 (n + 1)` values per pose.
+pub fn forward_kinematics_batch_into(
+    chain: &Chain,
+    q: ArrayRef<'_>,
+    threads: Option<usize>,
+    out: &mut [f64],
+) -> Result<()> {
     let n = chain.n();
     let rows = pose_rows(n, q.shape)?;
+    let width = 2 * (n + 1);
+    check_output("joint_points", out.len(), rows * width)?;
     check_finite("q", q.data, q.shape)?;
     let q = q.data;
-    let width = 2 * (n + 1);
-    let mut out = vec![0.0; rows * width];
     for_each_block(
         threads,
-        Rows::new(&mut out, width),
+        Rows::new(out, width),
         block_rows(n + 1),
         |first, xy| {
             let mut points = vec![Vec2::zeros(); n + 1];
@@ -255,8 +328,20 @@ pub fn forward_kinematics_batch(
                 }
             }
         },
-    )?;
-    Ok(out)
+    )
+}
+
+/// Fails unless an output buffer has the `expected` number of entries.
+fn check_output(arg: &'static str, len: usize, expected: usize) -> Result<()> {
+    if len == expected {
+        Ok(())
+    } else {
+        Err(Error::Shape {
+            arg,
+            expected: format!("{expected} entries"),
+            got: format!("{len} entries"),
+        })
+    }
 }
 
 /// Solves one target into `new` and writes its link angles (NaN when unreachable).

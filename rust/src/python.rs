@@ -3,12 +3,15 @@
 
 use crate::batch::{self, Seeding, Unreachable};
 use crate::manipulability::Wrt;
-use crate::shapes::{check_lengths_shape, ArrayRef};
+use crate::shapes::{self, check_lengths_shape, ArrayRef};
 use crate::single;
 use crate::validate::check_threads;
 use crate::{Chain, Error};
 use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
+    PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -112,14 +115,37 @@ fn to_pyerr(py: Python<'_>, error: Error) -> PyErr {
     exception(py, class, message)
 }
 
+/// A new zeroed numpy array for the core to fill. numpy's allocator asks the kernel for huge
+/// pages for large arrays (a Rust `Vec` gets 4 KiB pages), so writing a big result costs a
+/// fraction of the page faults, and the array is handed back with no copy.
+fn zeros<'py, T: numpy::Element>(py: Python<'py>, shape: &[usize]) -> Out<'py, T> {
+    PyArrayDyn::<T>::zeros(py, IxDyn(shape), false)
+}
+
+/// Write access to an array made by [`zeros`] (nothing else can hold it yet).
+fn writer<'py, T: numpy::Element>(array: &Out<'py, T>) -> PyResult<PyReadwriteArrayDyn<'py, T>> {
+    array.try_readwrite().map_err(|e| internal(&e))
+}
+
+/// The entries of a C-contiguous array being written.
+fn slice_mut<'a, T: numpy::Element>(
+    array: &'a mut PyReadwriteArrayDyn<'_, T>,
+) -> PyResult<&'a mut [T]> {
+    array.as_slice_mut().map_err(|e| internal(&e))
+}
+
+/// An error that would be planarik's bug, not the caller's.
+fn internal(error: &dyn std::fmt::Display) -> PyErr {
+    PyRuntimeError::new_err(format!("planarik internal error: {error}"))
+}
+
 /// A new numpy array of `shape` owning `data` (no copy).
 fn to_numpy<'py, T: numpy::Element>(
     py: Python<'py>,
     shape: &[usize],
     data: Vec<T>,
 ) -> PyResult<Out<'py, T>> {
-    let array = ArrayD::from_shape_vec(IxDyn(shape), data)
-        .map_err(|e| PyRuntimeError::new_err(format!("planarik internal error: {e}")))?;
+    let array = ArrayD::from_shape_vec(IxDyn(shape), data).map_err(|e| internal(&e))?;
     Ok(array.into_pyarray(py))
 }
 
@@ -145,14 +171,19 @@ fn solve_batch<'py>(
         borrow(py, "seeds", &seeds)?,
         borrow(py, "targets", &targets)?,
     );
-    let solved = detached(py, || {
-        batch::solve_batch(&chain, seeds, targets, policy, threads)
-    })?;
-    let rows = solved.status.len();
-    Ok((
-        to_numpy(py, &[rows, chain.n()], solved.link_angles)?,
-        to_numpy(py, &[rows], solved.status)?,
-    ))
+    let (_, rows) = shapes::solve_inputs(chain.n(), seeds, targets).map_err(|e| to_pyerr(py, e))?;
+    let (q, status) = (
+        zeros::<f64>(py, &[rows, chain.n()]),
+        zeros::<u8>(py, &[rows]),
+    );
+    {
+        let (mut q_rw, mut status_rw) = (writer(&q)?, writer(&status)?);
+        let (q_out, status_out) = (slice_mut(&mut q_rw)?, slice_mut(&mut status_rw)?);
+        detached(py, || {
+            batch::solve_batch_into(&chain, seeds, targets, policy, threads, q_out, status_out)
+        })?;
+    }
+    Ok((q, status))
 }
 
 #[pyfunction]
@@ -176,22 +207,30 @@ fn plan_batch<'py>(
     let threads = threads_of(py, threads)?;
     let (q0, paths) = (borrow(py, "q0", &q0)?, borrow(py, "paths", &paths)?);
     // `PlanarArm.plan` takes one `path`: its errors should say so.
-    let planned = detached(py, || {
-        let planned = batch::plan_batch(&chain, q0, paths, seeding, policy, threads);
-        planned.map_err(|e| {
-            if one_path {
-                e.renamed("paths", "path")
-            } else {
-                e
-            }
-        })
-    })?;
-    let (batch, points) = (planned.batch, planned.points);
-    Ok((
-        to_numpy(py, &[batch, points, chain.n()], planned.link_angles)?,
-        to_numpy(py, &[batch, points], planned.manipulability)?,
-        to_numpy(py, &[batch, points], planned.status)?,
-    ))
+    let named = |e: Error| {
+        if one_path {
+            e.renamed("paths", "path")
+        } else {
+            e
+        }
+    };
+    let layout = shapes::plan_inputs(chain.n(), q0, paths).map_err(|e| to_pyerr(py, named(e)))?;
+    let (b, m) = (layout.batch, layout.points);
+    let q = zeros::<f64>(py, &[b, m, chain.n()]);
+    let (manipulability, status) = (zeros::<f64>(py, &[b, m]), zeros::<u8>(py, &[b, m]));
+    {
+        let (mut q_rw, mut m_rw) = (writer(&q)?, writer(&manipulability)?);
+        let mut status_rw = writer(&status)?;
+        let out = batch::PlanOut {
+            link_angles: slice_mut(&mut q_rw)?,
+            manipulability: slice_mut(&mut m_rw)?,
+            status: slice_mut(&mut status_rw)?,
+        };
+        detached(py, || {
+            batch::plan_batch_into(&chain, q0, paths, seeding, policy, threads, out).map_err(named)
+        })?;
+    }
+    Ok((q, manipulability, status))
 }
 
 #[pyfunction]
@@ -207,8 +246,16 @@ fn manipulability<'py>(
     let wrt = Wrt::parse(wrt).map_err(|e| to_pyerr(py, e))?;
     let threads = threads_of(py, threads)?;
     let q = borrow(py, "q", &q)?;
-    let values = detached(py, || batch::manipulability_batch(&chain, q, wrt, threads))?;
-    to_numpy(py, &q.shape[..q.shape.len() - 1], values)
+    shapes::pose_rows(chain.n(), q.shape).map_err(|e| to_pyerr(py, e))?;
+    let values = zeros::<f64>(py, &q.shape[..q.shape.len() - 1]);
+    {
+        let mut values_rw = writer(&values)?;
+        let out = slice_mut(&mut values_rw)?;
+        detached(py, || {
+            batch::manipulability_batch_into(&chain, q, wrt, threads, out)
+        })?;
+    }
+    Ok(values)
 }
 
 #[pyfunction]
@@ -222,10 +269,18 @@ fn forward_kinematics<'py>(
     let chain = chain_of(py, &lengths)?;
     let threads = threads_of(py, threads)?;
     let q = borrow(py, "q", &q)?;
-    let points = detached(py, || batch::forward_kinematics_batch(&chain, q, threads))?;
+    shapes::pose_rows(chain.n(), q.shape).map_err(|e| to_pyerr(py, e))?;
     let mut shape = q.shape[..q.shape.len() - 1].to_vec();
     shape.extend([chain.n() + 1, 2]);
-    to_numpy(py, &shape, points)
+    let points = zeros::<f64>(py, &shape);
+    {
+        let mut points_rw = writer(&points)?;
+        let out = slice_mut(&mut points_rw)?;
+        detached(py, || {
+            batch::forward_kinematics_batch_into(&chain, q, threads, out)
+        })?;
+    }
+    Ok(points)
 }
 
 #[pyfunction]

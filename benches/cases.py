@@ -86,9 +86,9 @@ def measure(benchmark, fn, work: int):
     pytest-benchmark's calibration would repeat it for no gain in precision.
     """
     if work >= 5 * 10**7:
-        return benchmark.pedantic(fn, rounds=2, iterations=1)
-    if work >= 5 * 10**6:
         return benchmark.pedantic(fn, rounds=3, iterations=1)
+    if work >= 5 * 10**6:
+        return benchmark.pedantic(fn, rounds=5, iterations=1)
     return benchmark(fn)
 
 

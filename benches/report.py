@@ -4,8 +4,10 @@
     python benches/report.py --quick    # the small smoke sizes, about a minute
     python benches/report.py --json F   # reprint the report of an earlier run's JSON
 
-Times are medians. "x numba" etc. divide the reference's time by planarik's at the same thread
-count (the NumPy and pure-Python references are single-threaded: compared at 1 thread only).
+Times are the best round of each case: on a shared machine the fastest round is the one least
+disturbed by other work, the closest to what the code costs. "x numba" etc. divide the
+reference's time by planarik's at the same thread count (the NumPy and pure-Python references are
+single-threaded: compared at 1 thread only).
 """
 
 from __future__ import annotations
@@ -42,10 +44,10 @@ def run_suite(quick: bool, out: Path) -> None:
 
 
 def load(path: Path) -> dict:
-    """``{(case, impl, threads): row}`` with the median time added to each ``extra_info``."""
+    """``{(case, impl, threads): row}`` with the best round's time added to each ``extra_info``."""
     rows = {}
     for bench in json.loads(path.read_text())["benchmarks"]:
-        info = dict(bench["extra_info"], time=bench["stats"]["median"])
+        info = dict(bench["extra_info"], time=bench["stats"]["min"])
         rows[info["case"], info["impl"], info["threads"]] = info
     return rows
 
@@ -101,7 +103,7 @@ def duration(seconds: float) -> str:
 def table(rows: dict) -> list[str]:
     """One line per planarik measurement: rate, ratios to each reference, speed-up, ns/link."""
     head = (
-        f"{'case':<30} {'impl':<15} {'thr':>3} {'median':>9} {'points/s':>10} "
+        f"{'case':<30} {'impl':<15} {'thr':>3} {'best':>9} {'points/s':>10} "
         + " ".join(f"{'x ' + r:>8}" for r in REFERENCES)
         + f" {'2t/1t':>6} {'ns/link':>8}"
     )

@@ -12,6 +12,8 @@ pub mod geometry;
 pub mod lanes;
 pub mod manipulability;
 pub mod parallel;
+pub mod plan;
+pub mod poses;
 pub mod shapes;
 pub mod single;
 pub mod solver;

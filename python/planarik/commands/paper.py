@@ -77,7 +77,7 @@ def _summary(tables, link_errors, plans: dict[str, Plan], ex: paper.Example) -> 
     lines = ["Deviation summary (largest |planarik - published| per column group):"]
     for table in tables:
         groups = _groups(table)
-        parts = [f"{name} {worst:.1e} (bound {bound:g})" for name, worst, bound in groups]
+        parts = [f"{name} {worst:.2e} (bound {bound:g})" for name, worst, bound in groups]
         verdict = "within DESIGN.md section 7" if table.within else "OUTSIDE DESIGN.md section 7"
         lines.append(f"  Table {table.number}: " + "; ".join(parts) + f"  -> {verdict}")
     reach = ex.arm.reach[1]

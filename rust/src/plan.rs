@@ -200,7 +200,7 @@ impl PlanKernel<'_> {
     /// path (once in all when the paths share `q0`).
     fn initial(&self, first: usize, (q, m, status): PlanBlock<'_>) {
         let points = self.points;
-        let mut solver = RowSolver::new(self.chain, self.clamp);
+        let mut solver = RowSolver::new(self.chain, self.clamp).keeping_points();
         let seed = |row: usize| {
             let b = row / points;
             (if self.q0.shared { 0 } else { b }, self.q0.row(b))

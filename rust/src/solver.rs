@@ -18,6 +18,8 @@ pub struct RowSolver<'c> {
     lanes: Vec<[Vec2; LANES]>,
     /// One row's solved points, contiguous.
     points: Vec<Vec2>,
+    /// Whether `emit` needs the points (gathering them out of the lanes costs a copy per row).
+    keep_points: bool,
 }
 
 impl<'c> RowSolver<'c> {
@@ -31,13 +33,21 @@ impl<'c> RowSolver<'c> {
             seed_keys: [None; LANES],
             lanes: vec![[Vec2::zeros(); LANES]; joints],
             points: vec![Vec2::zeros(); joints],
+            keep_points: false,
         }
+    }
+
+    /// Hand each row's joint points to `emit` (otherwise it gets an empty slice).
+    pub fn keeping_points(mut self) -> Self {
+        self.keep_points = true;
+        self
     }
 
     /// Solves `rows`, writing their link angles (NaN if unreachable) into `angles`, `n` per row
     /// from `rows.start`. `seed(row)` names the row's seed, `(key, link angles)`: rows with the
     /// same key share a seed, whose joint points are then computed once. `emit(row, status,
-    /// points)` receives each row's joint points (meaningless when the status is unreachable).
+    /// points)` receives each row's joint points if [`Self::keeping_points`] asked for them
+    /// (meaningless when the status is unreachable), an empty slice otherwise.
     pub fn run<'s>(
         &mut self,
         rows: Range<usize>,
@@ -62,8 +72,10 @@ impl<'c> RowSolver<'c> {
                 let row_angles = &mut block[lane * n..(lane + 1) * n];
                 let code = match code {
                     Some(code) => {
-                        for (point, joint) in self.points.iter_mut().zip(&self.lanes) {
-                            *point = joint[lane];
+                        if self.keep_points {
+                            for (point, joint) in self.points.iter_mut().zip(&self.lanes) {
+                                *point = joint[lane];
+                            }
                         }
                         if code == Status::Unreachable {
                             row_angles.fill(f64::NAN);
@@ -72,7 +84,7 @@ impl<'c> RowSolver<'c> {
                     }
                     None => self.solve_alone(lane, targets[lane], row_angles),
                 };
-                emit(row + lane, code, &self.points);
+                emit(row + lane, code, self.emitted());
             }
             row += LANES;
         }
@@ -83,7 +95,16 @@ impl<'c> RowSolver<'c> {
                 target(row),
                 &mut angles[(row - first) * n..(row - first + 1) * n],
             );
-            emit(row, status, &self.points);
+            emit(row, status, self.emitted());
+        }
+    }
+
+    /// What `emit` gets: the row's points, or nothing if they were not asked for.
+    fn emitted(&self) -> &[Vec2] {
+        if self.keep_points {
+            &self.points
+        } else {
+            &[]
         }
     }
 

@@ -22,6 +22,14 @@ class InputFileError(PlanarikError, ValueError):
     """A command-line input file is missing, unreadable, or holds the wrong data."""
 
 
+def guarded(command, body, args) -> int:
+    """``body(args)``, or exit status 2 with a one-line message for bad input (no traceback)."""
+    try:
+        return body(args)
+    except (PlanarikError, ValueError, OSError) as exc:
+        return fail(command, exc)
+
+
 def fail(command, exc) -> int:
     """Print ``planarik <command>: error: <message>`` on stderr; return exit status 2."""
     message = str(exc) or type(exc).__name__

@@ -15,12 +15,11 @@ import numpy as np
 import planarik
 
 from .._files import write_atomically
-from ..errors import PlanarikError
 from ._common import (
     InputFileError,
     check_finite,
-    fail,
     float_list,
+    guarded,
     load_array,
     output_path,
     positive_int,
@@ -65,10 +64,7 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 def run(args) -> int:
     """Run ``planarik batch``; 0 on success, 2 with a one-line message on bad input."""
-    try:
-        return _run(args)
-    except (PlanarikError, ValueError, OSError) as exc:
-        return fail("batch", exc)
+    return guarded("batch", _run, args)
 
 
 def _run(args) -> int:

@@ -26,8 +26,8 @@ from ..errors import InvalidInputError, PlanarikError
 from ._common import (
     InputFileError,
     check_finite,
-    fail,
     float_list,
+    guarded,
     load_array,
     output_path,
     positive_int,
@@ -81,10 +81,7 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 def run(args) -> int:
     """Run ``planarik plan``; 0 on success, 2 with a one-line message on bad input."""
-    try:
-        return _run(args)
-    except (PlanarikError, ValueError, OSError) as exc:
-        return fail("plan", exc)
+    return guarded("plan", _run, args)
 
 
 def _run(args) -> int:

@@ -8,8 +8,12 @@ from pathlib import Path
 import pytest
 
 # The helpers live beside the benchmarks, which are not a package; make them importable
-# whatever pytest's import mode.
-sys.path.insert(0, str(Path(__file__).parent))
+# whatever pytest's import mode. The NumPy and pure-Python references are the tests' oracle,
+# tests/reference.py (not part of the installed package): put tests/ on the path after benches/.
+HERE = Path(__file__).parent
+sys.path.insert(0, str(HERE))
+if str(HERE.parent / "tests") not in sys.path:
+    sys.path.insert(1, str(HERE.parent / "tests"))
 
 import numba_sweep  # noqa: E402
 
@@ -22,8 +26,8 @@ def pk():
 
 @pytest.fixture(scope="session")
 def ref(pk):
-    """``planarik.reference``: the NumPy and pure-Python references."""
-    return pytest.importorskip("planarik.reference")
+    """``tests/reference.py``: the NumPy and pure-Python references."""
+    return pytest.importorskip("reference", reason="tests/reference.py is not beside benches/")
 
 
 @pytest.fixture(scope="session")

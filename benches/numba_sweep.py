@@ -1,9 +1,9 @@
-"""The geometric sweep (DESIGN.md section 2) as a Numba kernel: the strongest pure-Python rival.
+"""The geometric sweep (docs/method.md) as a Numba kernel: the strongest pure-Python rival.
 
 Written as a careful user would: ``@njit(parallel=True)`` with ``prange`` over blocks of rows,
 one ``(n+1)``-point work array per block (never per row), angles written straight into the
 output, and lengths as ``sqrt(x*x + y*y)`` (libm's ``hypot`` is slower; the core avoids it
-too). ``fastmath=False`` keeps IEEE semantics so results match ``planarik.reference``.
+too). ``fastmath=False`` keeps IEEE semantics so results match ``tests/reference.py``.
 Numba is imported lazily; check :func:`available` first.
 """
 

@@ -11,7 +11,7 @@ MANIP_SIZES = [(5, 10**5 if FULL else 10**3), (100, 10**5 if FULL else 10**3)]
 
 
 def _paper_arm():
-    """The paper's 5-link arm (DESIGN.md section 7), q0 in rad, and its path's last point."""
+    """The paper's 5-link arm (docs/paper.md), q0 in rad, and its path's last point."""
     lengths = np.array([4.0, 3.5, 3.0, 2.5, 2.0])
     return lengths, np.radians([150.0, 90.0, 80.0, 60.0, 40.0]), np.array([3.0, 8.744])
 

@@ -1,5 +1,5 @@
-"""Bad input (DESIGN.md section 5): every case raises the right planarik exception, with a message
-that starts with the argument's name and gives the expected shape or the first bad index.
+"""Bad input (docs/method.md, section 7): every case raises the right planarik exception, with a
+message that starts with the argument's name and gives the expected shape or the first bad index.
 
 ``ShapeError`` and ``InvalidDTypeError`` are ``InvalidInputError``s; all three derive from
 ``planarik.PlanarikError`` and ``ValueError`` (``InvalidDTypeError`` also from ``TypeError``).

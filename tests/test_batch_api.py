@@ -1,4 +1,4 @@
-"""The batch API (DESIGN.md sections 3 and 6): shapes, dtypes, broadcasting, thread-count
+"""The batch API (docs/method.md): shapes, dtypes, broadcasting, thread-count
 independence, concurrency, input conversion, empty batches, a huge arm, previous-point seeding
 across an unreachable point, angle conversions and the read-only arm.
 """

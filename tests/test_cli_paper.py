@@ -1,5 +1,5 @@
-"""`planarik paper`: the six tables beside the published values, within DESIGN.md section 7, and
-the figures (or a clear note when matplotlib is missing)."""
+"""`planarik paper`: the six tables beside the published values, within the bounds derived in
+docs/paper.md, and the figures (or a clear note when matplotlib is missing)."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ def test_prints_six_tables_within_the_design_bounds_and_writes_the_figures(tmp_p
     out = capsys.readouterr().out
     for number in range(1, 7):
         assert f"Table {number}:" in out
-    assert out.count("-> within DESIGN.md section 7") == 6
+    assert out.count("-> within bound (docs/paper.md)") == 6
     assert "OUTSIDE" not in out
     assert "their own link-length error" in out
     from PIL import Image
@@ -50,7 +50,7 @@ def test_without_matplotlib_it_still_prints_the_tables_and_says_how_to_get_figur
     monkeypatch.setattr(builtins, "__import__", no_matplotlib)
     assert cli.main(["paper", "--out", str(tmp_path / "figs")]) == 0
     captured = capsys.readouterr()
-    assert captured.out.count("-> within DESIGN.md section 7") == 6
+    assert captured.out.count("-> within bound (docs/paper.md)") == 6
     assert 'pip install "planarik[plot]"' in captured.err
     assert not (tmp_path / "figs").exists()
 

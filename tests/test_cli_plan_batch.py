@@ -4,6 +4,7 @@ readable, exit status 2 with a one-line message for each kind of bad input, no p
 import csv
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -16,6 +17,9 @@ LENGTHS = "4,3.5,3,2.5,2"
 Q0_DEG = "150,90,80,60,40"
 PAPER = ["plan", "--lengths", LENGTHS, "--q0-deg", Q0_DEG, "--slope", "-1", "--target-x", "3"]
 Q0 = np.radians([150, 90, 80, 60, 40])
+#: A value printed to 4 decimals is within half a unit of the 4th decimal of the true one; the
+#: NumPy reference it is checked against agrees with the core to 1e-9 (tests/test_parity.py).
+PRINTED = 5e-5 + 1e-9
 
 
 def _error_line(capsys, command):
@@ -28,12 +32,18 @@ def _error_line(capsys, command):
 # --- plan ---------------------------------------------------------------------------------------
 
 
-def test_plan_prints_the_comparison_table(capsys):
+def test_plan_prints_the_comparison_table(capsys, paper_line_manipulability):
     assert main(PAPER) == 0
     out = capsys.readouterr().out
     assert out.splitlines()[0] == "| metric | initial | previous |"
     assert "| 11 / 0 / 0 | 11 / 0 / 0 |" in out
-    assert "| manipulability mean (link) | 22.8198 |" in out
+    # The initial column of the mean link manipulability, against the NumPy reference's plan.
+    (row,) = [
+        line for line in out.splitlines() if line.startswith("| manipulability mean (link) |")
+    ]
+    printed = row.split("|")[2].strip()
+    assert re.fullmatch(r"\d+\.\d{4}", printed), row
+    assert abs(float(printed) - paper_line_manipulability.mean()) <= PRINTED
 
 
 def test_plan_writes_json_npz_and_csv_that_read_back(tmp_path, capsys):

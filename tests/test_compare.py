@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
@@ -12,6 +13,9 @@ from planarik.compare import compare, is_closed, repeat_loop, wrap_angle
 
 PAPER_LENGTHS = [4.0, 3.5, 3.0, 2.5, 2.0]
 PAPER_Q0 = np.radians([150, 90, 80, 60, 40])
+#: A value printed to 4 decimals is within half a unit of the 4th decimal of the true one; the
+#: NumPy reference it is checked against agrees with the core to 1e-9 (tests/test_parity.py).
+PRINTED = 5e-5 + 1e-9
 
 
 @pytest.fixture(scope="module")
@@ -221,14 +225,18 @@ def test_wrap_angle_maps_to_minus_pi_exclusive_pi_inclusive():
 # --- the table ----------------------------------------------------------------------------------
 
 
-def test_markdown_table_is_well_formed(paper_line):
+def test_markdown_table_is_well_formed(paper_line, paper_line_manipulability):
     lines = paper_line.to_markdown().splitlines()
     assert lines[0] == "| metric | initial | previous |"
     assert lines[1] == "|---|---:|---:|"
     assert len(lines) == 2 + 11
     assert all(line.count("|") == 4 for line in lines)
     assert "n/a (open path)" in lines[-1]
-    assert "| 22.8198 |" in lines[2 + 1]  # mean link manipulability of the paper's line
+    # Mean link manipulability of the paper's line, initial seeding, against the NumPy reference.
+    assert lines[2 + 1].startswith("| manipulability mean (link) |")
+    printed = lines[2 + 1].split("|")[2].strip()
+    assert re.fullmatch(r"\d+\.\d{4}", printed), lines[2 + 1]
+    assert abs(float(printed) - paper_line_manipulability.mean()) <= PRINTED
 
 
 def test_markdown_table_of_a_closed_path_shows_the_drift(paper_circle):

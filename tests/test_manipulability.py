@@ -1,4 +1,4 @@
-"""Yoshikawa's manipulability (DESIGN.md section 4): the paper's value, the maximum
+"""Yoshikawa's manipulability (docs/method.md): the paper's value, the maximum
 ``sum(l^2) / 2``, singular poses, the joint-angle Jacobian, accuracy near singularity against
 50-digit arithmetic, and leading shapes.
 

@@ -1,19 +1,20 @@
-"""The Rust core against the independent NumPy reference (`planarik.reference`), on random arms
+"""The Rust core against the independent NumPy reference (`tests/reference.py`), on random arms
 (with and without a hole), random seeds, and targets in and out of the workspace.
 
-Both follow DESIGN.md section 2 with different roundings (libm `hypot` against `sqrt(x^2 + y^2)`,
-glibc `atan2` against fdlibm's, other formulas for the chord). Where a joint lands within `d` of a
-reach circle the closure is ill-conditioned and amplifies a rounding by about `sqrt(eps / d)`, so
-the bound for every row is 1e-9 rad, while almost all rows agree to 1e-12.
+Both follow the sweep of docs/method.md with different roundings (libm `hypot` against
+`sqrt(x^2 + y^2)`, glibc `atan2` against fdlibm's, other formulas for the chord). Where a joint
+lands within `d` of a reach circle the closure is ill-conditioned and amplifies a rounding by
+about `sqrt(eps / d)`, so the bound for every row is 1e-9 rad, while almost all rows agree to
+1e-12.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from reference import manipulability_numpy, plan_numpy, sweep_numpy
 
 import planarik
-from planarik.reference import manipulability_numpy, plan_numpy, sweep_numpy
 
 WORST = 1e-9
 TYPICAL = 1e-12

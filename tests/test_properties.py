@@ -1,4 +1,4 @@
-"""Property tests of the sweep's contract (DESIGN.md sections 2, 3 and 5) on random arms.
+"""Property tests of the sweep's contract (docs/method.md) on random arms.
 
 Arms have 2 to 50 links of length 0.1 to 10; some have a dominant link (longer than all the
 others together, so the workspace has a hole ``r_n > 0``), some repeat a few lengths exactly

@@ -1,4 +1,4 @@
-"""The independent references (planarik.reference) against each other, geometry and the paper."""
+"""The independent references (tests/reference.py) against each other, geometry and the paper."""
 
 from __future__ import annotations
 
@@ -8,9 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from planarik import reference
-from planarik.reference import (
+import reference
+from reference import (
     annuli,
     manipulability_numpy,
     plan_numpy,
@@ -78,7 +77,7 @@ def test_numpy_matches_python_bit_for_bit_with_the_same_hypot(monkeypatch, polic
 @pytest.mark.parametrize("policy", POLICIES)
 def test_numpy_matches_python_with_math_hypot(policy):
     # math.hypot rounds correctly, libm's not always; where a joint lands on a reach circle the
-    # rest follows by tangent intersections, which turn that ulp into ~1e-8 (DESIGN.md 2).
+    # rest follows by tangent intersections, which turn that ulp into ~1e-8 (docs/method.md).
     gaps = []
     for lengths, seeds, targets in _random_cases(2, count=30):
         q, status = sweep_numpy(lengths, seeds, targets, unreachable=policy)

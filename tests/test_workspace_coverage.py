@@ -1,4 +1,4 @@
-"""Every reachable target is solved exactly (DESIGN.md section 2), over the whole annulus.
+"""Every reachable target is solved exactly (docs/method.md), over the whole annulus.
 
 The paper's sweep as written (outer check only) misses about 0.5% of its own arm's reachable
 targets; with the inner-boundary check none may be missed, for the paper's arm and for an arm
@@ -60,7 +60,7 @@ def test_random_seeds_per_target_also_solve_everything(lengths):
 
 def outer_check_only_misses(lengths: np.ndarray, seeds: np.ndarray, targets: np.ndarray) -> int:
     """How many targets the paper's method as written (outer check only) fails to reach."""
-    from planarik.reference import sweep_numpy
+    from reference import sweep_numpy
 
     q, _ = sweep_numpy(lengths, seeds, targets, inner_check=False)
     points = planarik.forward_kinematics(lengths, q)
@@ -72,7 +72,7 @@ def outer_check_only_misses(lengths: np.ndarray, seeds: np.ndarray, targets: np.
 
 
 def test_the_paper_method_as_written_misses_what_the_inner_check_solves(lengths, q0):
-    # The README quotes this count: the same 5000 targets as the first test.
+    # docs/method.md (section 3.3) quotes this count: the same 5000 targets as the first test.
     targets = annulus_targets(0.0, 15.0, TARGETS, seed=10)
     misses = outer_check_only_misses(lengths, q0, targets)
     print(f"outer check only: {misses} of {TARGETS} reachable targets missed")

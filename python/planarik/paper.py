@@ -24,7 +24,8 @@ SEEDINGS = ("initial", "previous")
 PRINTED = 5e-5
 """Half a unit in the 4th decimal: the published values' own rounding."""
 
-# DESIGN.md section 7: how closely exact geometry can agree with each published column group.
+# How closely exact geometry can agree with each published column group, derived from the
+# published data's own inconsistency (docs/paper.md).
 TOLERANCES = {
     "initial": {"joint": PRINTED, "joint 2": 0.007, "angle": 0.003, "manipulability": 0.012},
     "previous": {"joint": 0.017, "joint 2": 0.017, "angle": 0.017, "manipulability": 0.017},
@@ -77,7 +78,7 @@ class TableComparison:
     published: np.ndarray
     """(11, k) float64."""
     tolerances: tuple[float, ...]
-    """DESIGN.md section 7's bound for each column."""
+    """The bound for each column (docs/paper.md)."""
 
     @property
     def deviation(self) -> np.ndarray:

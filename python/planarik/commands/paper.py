@@ -78,8 +78,9 @@ def _summary(tables, link_errors, plans: dict[str, Plan], ex: paper.Example) -> 
     for table in tables:
         groups = _groups(table)
         parts = [f"{name} {worst:.2e} (bound {bound:g})" for name, worst, bound in groups]
-        verdict = "within DESIGN.md section 7" if table.within else "OUTSIDE DESIGN.md section 7"
-        lines.append(f"  Table {table.number}: " + "; ".join(parts) + f"  -> {verdict}")
+        verdict = "within" if table.within else "OUTSIDE"
+        summary = "; ".join(parts)
+        lines.append(f"  Table {table.number}: {summary}  -> {verdict} bound (docs/paper.md)")
     reach = ex.arm.reach[1]
     for seeding, plan in plans.items():
         links = np.diff(plan.joint_points, axis=1)

@@ -1,4 +1,4 @@
-"""Independent references for the geometric sweep (DESIGN.md sections 2-5).
+"""Independent references for the geometric sweep (docs/method.md): a test oracle, not API.
 
 Two implementations that share no code with the Rust core: a NumPy one vectorised over targets
 (a Python loop over links, arrays of shape ``(b,)`` inside) and a plain per-target loop using
@@ -12,6 +12,9 @@ rows (~0.5% of uniform reachable targets, every clamped one) the two agree to ~1
 others to ~1e-15. Any implementation with other roundings (the Rust core's included) differs
 from these references the same way. Set :data:`_hypot` to a libm hypot to make
 :func:`sweep_python` follow ``sweep_numpy`` exactly.
+
+This module lives beside the tests and is not part of the installed package: ``tests/conftest.py``
+and ``benches/conftest.py`` put ``tests/`` on ``sys.path``, so both import it as ``reference``.
 
 Conventions: link angles ``q`` (absolute, from the x-axis), joint points
 ``p_i = p_{i-1} + l_i (cos q_i, sin q_i)``, statuses 0 solved, 1 clamped, 2 unreachable.
@@ -213,7 +216,7 @@ def sweep_numpy(lengths, seeds, targets, unreachable="nan", *, inner_check=True)
     unreachable : {"nan", "clamp"}
         ``"nan"``: NaN row, status 2; ``"clamp"``: solve for the nearest workspace point, status 1.
     inner_check : bool
-        Keep each joint outside its inner reach ``r_k`` (DESIGN.md). ``False`` is the paper's
+        Keep each joint outside its inner reach ``r_k`` (docs/method.md). ``False`` is the paper's
         method as written, with the outer check only, whose closure misses some reachable targets.
 
     Returns

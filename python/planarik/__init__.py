@@ -11,7 +11,7 @@ redundant planar manipulators.
 from __future__ import annotations
 
 from . import paths
-from ._core import __version__
+from ._core import __version__, simd_path, simd_paths
 from .angles import to_joint_angles, to_link_angles
 from .arm import Plan, PlanarArm, Solution
 from .batch import (
@@ -58,6 +58,8 @@ __all__ = [
     "paths",
     "plot",
     "plan_batch",
+    "simd_path",
+    "simd_paths",
     "solve_batch",
     "to_joint_angles",
     "to_link_angles",

@@ -5,47 +5,51 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
-__all__ = [
-    "__version__",
-    "forward_kinematics",
-    "manipulability",
-    "plan_batch",
-    "reach",
-    "solve_batch",
-    "solve_one",
-]
+__all__ = ["Arm", "__version__", "simd_path", "simd_paths"]
 
-def solve_batch(
-    lengths: npt.NDArray[np.float64],
-    seeds: npt.NDArray[np.float64],
-    targets: npt.NDArray[np.float64],
-    unreachable: str = "nan",
-    threads: int | None = None,
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
-def plan_batch(
-    lengths: npt.NDArray[np.float64],
-    q0: npt.NDArray[np.float64],
-    paths: npt.NDArray[np.float64],
-    seeding: str = "initial",
-    unreachable: str = "nan",
-    threads: int | None = None,
-    one_path: bool = False,
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
-def manipulability(
-    lengths: npt.NDArray[np.float64],
-    q: npt.NDArray[np.float64],
-    wrt: str = "link",
-    threads: int | None = None,
-) -> npt.NDArray[np.float64]: ...
-def forward_kinematics(
-    lengths: npt.NDArray[np.float64],
-    q: npt.NDArray[np.float64],
-    threads: int | None = None,
-) -> npt.NDArray[np.float64]: ...
-def reach(lengths: npt.NDArray[np.float64]) -> tuple[float, float]: ...
-def solve_one(
-    lengths: npt.NDArray[np.float64],
-    seed: npt.NDArray[np.float64],
-    target: npt.NDArray[np.float64],
-    unreachable: str = "raise",
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], int]: ...
+class Arm:
+    """A planar arm: its link lengths, validated once."""
+
+    def __new__(cls, lengths: npt.NDArray[np.float64]) -> Arm: ...
+    @property
+    def lengths(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def n(self) -> int: ...
+    @property
+    def reach(self) -> tuple[float, float]: ...
+    def solve(
+        self,
+        seed: npt.NDArray[np.float64],
+        target: npt.NDArray[np.float64],
+        unreachable: str = "raise",
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], int]: ...
+    def solve_batch(
+        self,
+        seeds: npt.NDArray[np.float64],
+        targets: npt.NDArray[np.float64],
+        unreachable: str = "nan",
+        threads: int | None = None,
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
+    def plan_batch(
+        self,
+        q0: npt.NDArray[np.float64],
+        paths: npt.NDArray[np.float64],
+        seeding: str = "initial",
+        unreachable: str = "nan",
+        threads: int | None = None,
+        one_path: bool = False,
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
+    def manipulability(
+        self,
+        q: npt.NDArray[np.float64],
+        wrt: str = "link",
+        threads: int | None = None,
+    ) -> npt.NDArray[np.float64]: ...
+    def forward_kinematics(
+        self,
+        q: npt.NDArray[np.float64],
+        threads: int | None = None,
+    ) -> npt.NDArray[np.float64]: ...
+
+def simd_path() -> str: ...
+def simd_paths() -> tuple[str, ...]: ...

@@ -1,8 +1,9 @@
 """The object API: a planar arm that solves one target or plans one path.
 
-:class:`PlanarArm` is a thin layer over the core: one path is a batch of one path
-(``plan_batch``); one target goes to the core's single-target entry, which runs the same row
-solve as ``solve_batch`` without the batch machinery (its fixed cost per call is what matters).
+:class:`PlanarArm` wraps the core's ``Arm``, which holds the validated link lengths: one path
+is a batch of one path (``plan_batch``); one target runs the kernel one row wide, the same
+operations as a row of ``solve_batch`` without the batch machinery (its fixed cost per call is
+what matters).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import numpy as np
 from . import _core
 from ._convert import as_float_array, check_option, check_shape
 from .angles import to_joint_angles
-from .batch import STATUS_UNREACHABLE, forward_kinematics
+from .batch import STATUS_UNREACHABLE
 from .errors import ShapeError
 
 
@@ -92,8 +93,9 @@ class PlanarArm:
     """
 
     def __init__(self, lengths: np.ndarray) -> None:
-        lengths = np.array(as_float_array("lengths", lengths), dtype=np.float64)
-        self._reach = _core.reach(lengths)  # validates: shape (n,), n >= 2, finite, > 0
+        # Validated once (shape (n,), n >= 2, finite, > 0) into the core's arm.
+        self._core = _core.Arm(as_float_array("lengths", lengths))
+        lengths = self._core.lengths
         lengths.flags.writeable = False
         self._lengths = lengths
 
@@ -110,14 +112,14 @@ class PlanarArm:
     @property
     def reach(self) -> tuple[float, float]:
         """``(inner, outer)``: the end effector reaches exactly ``inner <= |p| <= outer``."""
-        return self._reach
+        return self._core.reach
 
     def __repr__(self) -> str:
         return f"PlanarArm({self._lengths.tolist()})"
 
     def fk(self, q: np.ndarray) -> np.ndarray:
         """Joint points ``(..., n + 1, 2)`` of link angles ``q`` ``(..., n)``."""
-        return forward_kinematics(self._lengths, q)
+        return self._core.forward_kinematics(as_float_array("q", q))
 
     def end_effector(self, q: np.ndarray) -> np.ndarray:
         """End-effector position ``(..., 2)`` of link angles ``q`` ``(..., n)``."""
@@ -140,8 +142,7 @@ class PlanarArm:
         -------
         Solution
         """
-        q, points, status = _core.solve_one(
-            self._lengths,
+        q, points, status = self._core.solve(
             as_float_array("seed", seed),
             as_float_array("target", target),
             check_option("unreachable", unreachable),
@@ -178,8 +179,7 @@ class PlanarArm:
         if path.ndim != 2 or path.shape[1] != 2:
             raise ShapeError(f"path: expected shape (M, 2), got {path.shape}")
         # plan_batch's core, told that its paths are the one `path` (for its error messages).
-        q, m, status = _core.plan_batch(
-            self._lengths,
+        q, m, status = self._core.plan_batch(
             q0,
             path,
             check_option("seeding", seeding),

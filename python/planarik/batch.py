@@ -64,15 +64,15 @@ def solve_batch(
         A target outside the workspace gives a NaN row (status 2), is replaced by its nearest
         workspace point (status 1), or raises :class:`UnreachableTargetError` before any work.
     threads : int or None
-        Worker threads; None uses all cores.
+        Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
+        A count above the cores is served by the cores.
 
     Returns
     -------
     SolveBatchResult
         ``link_angles`` (B, n) and ``status`` (B,).
     """
-    q, status = _core.solve_batch(
-        as_float_array("lengths", lengths),
+    q, status = _arm(lengths).solve_batch(
         as_float_array("seeds", seeds),
         as_float_array("targets", targets),
         check_option("unreachable", unreachable),
@@ -107,7 +107,8 @@ def plan_batch(
     unreachable : {"nan", "clamp", "raise"}
         As in :func:`solve_batch`.
     threads : int or None
-        Worker threads; None uses all cores.
+        Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
+        A count above the cores is served by the cores.
 
     Returns
     -------
@@ -115,8 +116,7 @@ def plan_batch(
         ``link_angles`` (B, M, n), ``manipulability`` (B, M), ``status`` (B, M); one path and
         one ``q0`` give B = 1.
     """
-    q, m, status = _core.plan_batch(
-        as_float_array("lengths", lengths),
+    q, m, status = _arm(lengths).plan_batch(
         as_float_array("q0", q0),
         as_float_array("paths", paths),
         check_option("seeding", seeding),
@@ -142,15 +142,15 @@ def manipulability(
         ``l_i (-sin q_i, cos q_i)``, maximum ``sum(l**2) / 2``) or by the joint angles (column k
         is the sum of the link columns k..n). The two measures differ.
     threads : int or None
-        Worker threads; None uses all cores.
+        Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
+        A count above the cores is served by the cores.
 
     Returns
     -------
     m : (...) float64
         ``q.shape[:-1]``; 0 (never NaN) at singular poses.
     """
-    values = _core.manipulability(
-        as_float_array("lengths", lengths),
+    values = _arm(lengths).manipulability(
         as_float_array("q", q),
         check_option("wrt", wrt),
         check_threads(threads),
@@ -175,6 +175,9 @@ def forward_kinematics(
     points : (..., n + 1, 2) float64
         Base first, end effector last.
     """
-    return _core.forward_kinematics(
-        as_float_array("lengths", lengths), as_float_array("q", q), check_threads(threads)
-    )
+    return _arm(lengths).forward_kinematics(as_float_array("q", q), check_threads(threads))
+
+
+def _arm(lengths: np.ndarray) -> _core.Arm:
+    """The core's validated arm of ``lengths``."""
+    return _core.Arm(as_float_array("lengths", lengths))

@@ -48,7 +48,6 @@ class UnreachableTargetError(PlanarikError, ValueError):
     def __init__(
         self,
         message: str,
-        *,
         index: str | None = None,
         distance: float | None = None,
         inner: float | None = None,

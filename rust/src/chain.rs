@@ -1,7 +1,7 @@
-//! The arm: validated link lengths, forward kinematics and the reach annuli of its joints.
+//! The arm: validated link lengths and the reach annuli of its joints.
 
 use crate::error::{Error, Result};
-use crate::fastmath;
+use crate::lanes::F;
 use nalgebra::Vector2;
 
 /// A point or vector in the plane.
@@ -131,23 +131,25 @@ impl Chain {
         self.outer[self.n()]
     }
 
-    /// Forward kinematics: writes the `n + 1` joint points of link angles `q` (radians, absolute
-    /// from the x-axis) into `points`, base first.
+    /// Forward kinematics of one pose: the `n + 1` joint points (internal units) of link angles
+    /// `q` (radians, absolute from the x-axis), base first.
     ///
     /// ```
     /// let arm = planarik::Chain::new(&[1.0, 2.0]).unwrap();
-    /// let mut p = [planarik::Vec2::zeros(); 3];
-    /// arm.joint_points(&[0.0, std::f64::consts::FRAC_PI_2], &mut p);
+    /// let p = arm.joint_points(&[0.0, std::f64::consts::FRAC_PI_2]);
     /// assert!((p[2] - planarik::Vec2::new(1.0, 2.0)).norm() < 1e-15);
     /// ```
-    pub fn joint_points(&self, q: &[f64], points: &mut [Vec2]) {
-        debug_assert_eq!(q.len(), self.n());
-        debug_assert_eq!(points.len(), self.n() + 1);
-        points[0] = Vec2::zeros();
-        for (i, (&l, &angle)) in self.lengths.iter().zip(q).enumerate() {
-            let (s, c) = fastmath::sin_cos(angle);
-            points[i + 1] = points[i] + Vec2::new(l * c, l * s);
-        }
+    pub fn joint_points(&self, q: &[f64]) -> Vec<Vec2> {
+        assert_eq!(q.len(), self.n(), "one angle per link");
+        let mut points = vec![Vec2::zeros(); self.n() + 1];
+        crate::kernel::joint_points::<1>(
+            self,
+            |i| F([q[i]]),
+            |k, p| {
+                points[k] = Vec2::new(p.x.0[0], p.y.0[0]);
+            },
+        );
+        points
     }
 }
 

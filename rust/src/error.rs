@@ -72,8 +72,11 @@ pub enum Error {
     #[error("lengths: the total reach overflows a 64-bit float")]
     ReachOverflow,
     /// A worker thread pool could not be built.
-    #[error("threads: could not start a pool: {0}")]
+    #[error("threads: could not start a pool of {0}")]
     ThreadPool(String),
+    /// The caller asked the job to stop (a Ctrl-C); its partial results are discarded.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 impl Error {

@@ -1,14 +1,17 @@
-//! `atan2` and `sin_cos` for the link angles going out of and into the sweep, several times
-//! faster than glibc's, to 2 ulp.
+//! `atan2` and `sin_cos` across lanes, for the link angles going out of and into the sweep:
+//! several times faster than glibc's, to 2 ulp.
 //!
-//! glibc's `atan2` is correctly rounded, with slow paths that make it a third of a whole solve.
-//! This one uses fdlibm's `atan` polynomial (as in FreeBSD's and musl's libm) after one
-//! reduction: with `t = min/max` of the coordinates, `t > tan(pi/8)` becomes
-//! `pi/4 + atan((t - 1) / (t + 1))`, so the polynomial sees `|x| <= tan(pi/8) < 7/16`. Every step is
-//! a select, not a branch: directions of random links would defeat branch prediction. Accurate
-//! to 2 ulp (tested against libm over the whole circle); zeros, infinities and NaN go to libm.
+//! Why by hand: glibc's `atan2` is correctly rounded, with slow paths that make it a third of a
+//! whole solve, and neither it nor `sin_cos` vectorizes. `atan2` uses fdlibm's `atan` polynomial
+//! (as in FreeBSD's and musl's libm) after one reduction: with `t = min/max` of the coordinates,
+//! `t > tan(pi/8)` becomes `pi/4 + atan((t - 1) / (t + 1))`, so the polynomial sees
+//! `|x| <= tan(pi/8) < 7/16`. `sin_cos` reduces by the nearest multiple of pi/2 (Cody-Waite) and
+//! evaluates fdlibm's kernels. Every step is a select, not a branch, so lanes stay together and
+//! random directions cost no mispredictions; zeros, infinities, NaN and `|x| > 1e5` go to libm.
 
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use crate::lanes::F;
+
+use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
 
 /// Low parts: `FRAC_PI_4 + PIO4_LO`, `FRAC_PI_2 + PIO2_LO` and `PI + PI_LO` are pi/4, pi/2 and
 /// pi to twice f64 precision.
@@ -35,76 +38,57 @@ const AT: [f64; 11] = [
     1.628_582_011_536_578_2e-2,
 ];
 
-/// `atan(y / x)` in the quadrant of `(x, y)`, radians in `[-pi, pi]`.
-///
-/// ```
-/// let a = planarik::fastmath::atan2(1.0, -1.0);
-/// assert!((a - 0.75 * std::f64::consts::PI).abs() < 1e-15);
-/// ```
-#[inline]
-pub fn atan2(y: f64, x: f64) -> f64 {
-    if !finite_direction(y, x) {
-        return y.atan2(x);
-    }
-    atan2_finite(y, x)
-}
-
-/// [`atan2`] of `L` directions at once, lane by lane bitwise the same: written as a loop of
-/// selects over lanes, it compiles to vector instructions.
-#[inline]
-pub fn atan2_lanes<const L: usize>(y: [f64; L], x: [f64; L]) -> [f64; L] {
-    let mut angles = [0.0; L];
-    let mut special = false;
-    for lane in 0..L {
-        special |= !finite_direction(y[lane], x[lane]);
-        angles[lane] = atan2_finite(y[lane], x[lane]);
-    }
-    if special {
-        for lane in 0..L {
-            angles[lane] = atan2(y[lane], x[lane]);
+/// `atan(y / x)` in the quadrant of `(x, y)`, radians in `[-pi, pi]`, lane by lane.
+#[inline(always)]
+pub(crate) fn atan2<const W: usize>(y: F<W>, x: F<W>) -> F<W> {
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ay.gt(ax);
+    let small = steep.select(ax, ay);
+    let large = steep.select(ay, ax);
+    // (t - 1) / (t + 1) with t = small / large, in one division.
+    let reduced = small.gt(F::splat(TAN_PI_8) * large);
+    let numerator = reduced.select(small - large, small);
+    let denominator = reduced.select(small + large, large);
+    let u = numerator / denominator;
+    let hi = reduced.select(F::splat(FRAC_PI_4), F::splat(0.0));
+    let lo = reduced.select(F::splat(PIO4_LO), F::splat(0.0));
+    let mut angle = hi - ((u * odd_series(u) - lo) - u);
+    angle = steep.select((F::splat(FRAC_PI_2) - angle) + F::splat(PIO2_LO), angle);
+    let left = x.lt(F::splat(0.0));
+    angle = left.select((F::splat(PI) - angle) + F::splat(PI_LO), angle);
+    angle = angle.copysign(y);
+    // libm's conventions for zero, infinite and NaN directions.
+    let special = !(ax.finite() & ay.finite()) | large.eq(F::splat(0.0));
+    if special.any() {
+        for i in 0..W {
+            if special.get(i) {
+                angle.0[i] = y.0[i].atan2(x.0[i]);
+            }
         }
     }
-    angles
+    angle
 }
 
-/// Whether `(x, y)` is a nonzero, finite direction (else libm's conventions apply).
-#[inline]
-fn finite_direction(y: f64, x: f64) -> bool {
-    let large = x.abs().max(y.abs());
-    large > 0.0 && large.is_finite()
-}
-
-/// The angle of a nonzero, finite `(x, y)`.
-#[inline]
-fn atan2_finite(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let steep = ay > ax;
-    let small = if steep { ax } else { ay };
-    let large = if steep { ay } else { ax };
-    // (t - 1) / (t + 1) with t = small / large, in one division.
-    let reduced = small > TAN_PI_8 * large;
-    let numerator = if reduced { small - large } else { small };
-    let denominator = if reduced { small + large } else { large };
-    let u = numerator / denominator;
-    let hi = if reduced { FRAC_PI_4 } else { 0.0 };
-    let lo = if reduced { PIO4_LO } else { 0.0 };
-    let mut angle = hi - ((u * odd_series(u) - lo) - u);
-    angle = if steep {
-        (FRAC_PI_2 - angle) + PIO2_LO
-    } else {
-        angle
-    };
-    angle = if x < 0.0 { (PI - angle) + PI_LO } else { angle };
-    angle.copysign(y)
+/// [`atan2`] of one direction.
+#[cfg(test)]
+fn atan2_one(y: f64, x: f64) -> f64 {
+    atan2(F([y]), F([x])).0[0]
 }
 
 /// `(x - atan(x)) / x` for `|x| < 7/16`, split in two interleaved Horner chains.
-#[inline]
-fn odd_series(x: f64) -> f64 {
+#[inline(always)]
+fn odd_series<const W: usize>(x: F<W>) -> F<W> {
     let z = x * x;
     let w = z * z;
-    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
-    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let s1 = z
+        * (F::splat(AT[0])
+            + w * (F::splat(AT[2])
+                + w * (F::splat(AT[4])
+                    + w * (F::splat(AT[6]) + w * (F::splat(AT[8]) + w * F::splat(AT[10]))))));
+    let s2 = w
+        * (F::splat(AT[1])
+            + w * (F::splat(AT[3])
+                + w * (F::splat(AT[5]) + w * (F::splat(AT[7]) + w * F::splat(AT[9])))));
     s1 + s2
 }
 
@@ -140,49 +124,195 @@ const C: [f64; 6] = [
     -1.135_964_755_778_819_5e-11,
 ];
 
-/// `(sin x, cos x)`, several times faster than glibc's `sincos` for the link angles of a seed.
+/// `(sin x, cos x)` lane by lane, for the link angles of the seeds.
 ///
-/// Reduce by the nearest multiple `k` of pi/2, evaluate fdlibm's kernels, and pick the quadrant
-/// with selects (no branches, which random angles would mispredict). Accurate to 2 ulp (tested
-/// against libm); `|x| > 1e5`, infinities and NaN go to libm.
-///
-/// ```
-/// let (s, c) = planarik::fastmath::sin_cos(2.0);
-/// assert!((s - 2f64.sin()).abs() < 1e-16 && (c - 2f64.cos()).abs() < 1e-16);
-/// ```
-#[inline]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    if x.is_nan() || x.abs() > REDUCTION_LIMIT {
-        return x.sin_cos();
-    }
-    let k = (x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
-    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+/// Reduce by the nearest multiple `k` of pi/2 and pick the quadrant with selects; `k mod 4` is
+/// read off the bits of `x * 2/pi + 1.5 * 2^52`, whose low mantissa bits hold `k`.
+#[inline(always)]
+pub(crate) fn sin_cos<const W: usize>(x: F<W>) -> (F<W>, F<W>) {
+    let special = !x.abs().le(F::splat(REDUCTION_LIMIT)); // NaN too
+    let x_in = special.select(F::splat(0.0), x);
+    let shifted = x_in * F::splat(FRAC_2_PI) + F::splat(ROUND_MAGIC);
+    let k = shifted - F::splat(ROUND_MAGIC);
+    let r = ((x_in - k * F::splat(PIO2_1)) - k * F::splat(PIO2_2)) - k * F::splat(PIO2_3);
     let (s, c) = (sin_kernel(r), cos_kernel(r));
-    let quadrant = (k as i64) & 3;
-    let (sin, cos) = if quadrant & 1 == 1 { (c, s) } else { (s, c) };
-    let sin = if quadrant & 2 == 2 { -sin } else { sin };
-    let cos = if (quadrant + 1) & 2 == 2 { -cos } else { cos };
+    let odd = shifted.bits_test(|b| b & 1 == 1);
+    let sin = odd.select(c, s);
+    let cos = odd.select(s, c);
+    let sin = shifted.bits_test(|b| b & 2 == 2).select(-sin, sin);
+    let mut cos = shifted.bits_test(|b| (b + 1) & 2 == 2).select(-cos, cos);
+    let mut sin = sin;
+    if special.any() {
+        for i in 0..W {
+            if special.get(i) {
+                (sin.0[i], cos.0[i]) = x.0[i].sin_cos();
+            }
+        }
+    }
     (sin, cos)
 }
 
 /// sin on `[-pi/4, pi/4]` (fdlibm's `__kernel_sin` without the tail).
-#[inline]
-fn sin_kernel(x: f64) -> f64 {
+#[inline(always)]
+fn sin_kernel<const W: usize>(x: F<W>) -> F<W> {
     let z = x * x;
     let w = z * z;
-    let r = S[1] + z * (S[2] + z * S[3]) + z * w * (S[4] + z * S[5]);
+    let r = F::splat(S[1])
+        + z * (F::splat(S[2]) + z * F::splat(S[3]))
+        + z * w * (F::splat(S[4]) + z * F::splat(S[5]));
     let v = z * x;
-    x + v * (S[0] + z * r)
+    x + v * (F::splat(S[0]) + z * r)
 }
 
 /// cos on `[-pi/4, pi/4]` (fdlibm's `__kernel_cos` without the tail): `1 - z/2` is formed so its
 /// rounding error is recovered.
-#[inline]
-fn cos_kernel(x: f64) -> f64 {
+#[inline(always)]
+fn cos_kernel<const W: usize>(x: F<W>) -> F<W> {
     let z = x * x;
     let w = z * z;
-    let r = z * (C[0] + z * (C[1] + z * C[2])) + w * w * (C[3] + z * (C[4] + z * C[5]));
-    let hz = 0.5 * z;
-    let one_minus = 1.0 - hz;
-    one_minus + (((1.0 - one_minus) - hz) + z * r)
+    let r = z * (F::splat(C[0]) + z * (F::splat(C[1]) + z * F::splat(C[2])))
+        + w * w * (F::splat(C[3]) + z * (F::splat(C[4]) + z * F::splat(C[5])));
+    let hz = F::splat(0.5) * z;
+    let one = F::splat(1.0);
+    let one_minus = one - hz;
+    one_minus + (((one - one_minus) - hz) + z * r)
+}
+
+/// [`sin_cos`] of one angle.
+#[cfg(test)]
+fn sin_cos_one(x: f64) -> (f64, f64) {
+    let (s, c) = sin_cos(F([x]));
+    (s.0[0], c.0[0])
+}
+
+#[cfg(test)]
+mod tests {
+    //! Against libm's correctly rounded functions, and lane widths against each other.
+    use super::{atan2_one as atan2, sin_cos, sin_cos_one, F};
+
+    #[test]
+    fn lanes_of_any_width_give_the_same_bits() {
+        let xs = [0.3, -2.5, 1e-300, 7.0, -0.0, 3e5, f64::NAN, 1.0];
+        let ys = [1.0, 0.0, -4.0, 1e-9, 2.0, -1.0, 0.5, f64::INFINITY];
+        let wide = super::atan2(F(ys), F(xs));
+        let (s8, c8) = sin_cos(F(xs));
+        for i in 0..8 {
+            assert_eq!(wide.0[i].to_bits(), atan2(ys[i], xs[i]).to_bits());
+            let (s, c) = sin_cos_one(xs[i]);
+            assert_eq!(
+                (s8.0[i].to_bits(), c8.0[i].to_bits()),
+                (s.to_bits(), c.to_bits())
+            );
+        }
+    }
+
+    /// Distance in units in the last place.
+    fn ulps(a: f64, b: f64) -> u64 {
+        if a == b {
+            return 0;
+        }
+        let key = |v: f64| {
+            let bits = v.to_bits() as i64;
+            if bits < 0 {
+                i64::MIN - bits
+            } else {
+                bits
+            }
+        };
+        key(a).abs_diff(key(b))
+    }
+
+    #[test]
+    fn agrees_with_libm_to_two_ulp_around_the_circle() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0;
+        for i in 0..2_000_000 {
+            // Directions all around, at lengths over many orders of magnitude, plus near-axis cases.
+            let angle = (next() * 2.0 - 1.0) * std::f64::consts::PI;
+            let scale = 10f64.powf(next() * 12.0 - 6.0);
+            let (mut x, mut y) = (scale * angle.cos(), scale * angle.sin());
+            if i % 7 == 0 {
+                y *= 1e-9;
+            }
+            if i % 11 == 0 {
+                x *= 1e-12;
+            }
+            let error = ulps(atan2(y, x), y.atan2(x));
+            worst = worst.max(error);
+        }
+        println!("worst error {worst} ulp");
+        assert!(worst <= 2, "worst error {worst} ulp");
+    }
+
+    #[test]
+    fn special_values_follow_libm() {
+        let cases = [
+            (0.0, 0.0),
+            (-0.0, 0.0),
+            (0.0, -0.0),
+            (-0.0, -0.0),
+            (1.0, 0.0),
+            (1.0, -0.0),
+            (-1.0, -0.0),
+        ];
+        for (y, x) in cases {
+            assert_eq!(
+                atan2(y, x).to_bits(),
+                y.atan2(x).to_bits(),
+                "atan2({y}, {x})"
+            );
+        }
+        for (y, x) in [(0.0, 1.0), (-0.0, 1.0), (0.0, -1.0), (-0.0, -1.0)] {
+            assert_eq!(
+                atan2(y, x).to_bits(),
+                y.atan2(x).to_bits(),
+                "atan2({y}, {x})"
+            );
+        }
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::INFINITY) == 0.0);
+        assert_eq!(atan2(1.0, 1.0), std::f64::consts::FRAC_PI_4);
+    }
+
+    #[test]
+    fn sin_cos_agrees_with_libm_to_two_ulp() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut worst_sin, mut worst_cos) = (0, 0);
+        for i in 0..2_000_000 {
+            // Angles as users give them (a few turns either way), near multiples of pi/2, and large.
+            let x = match i % 4 {
+                0 => (next() * 2.0 - 1.0) * 20.0,
+                1 => (i % 64) as f64 * std::f64::consts::FRAC_PI_2 + (next() - 0.5) * 1e-6,
+                2 => (next() * 2.0 - 1.0) * 1e-3,
+                _ => (next() * 2.0 - 1.0) * 2e5,
+            };
+            let (s, c) = sin_cos_one(x);
+            worst_sin = worst_sin.max(ulps(s, x.sin()));
+            worst_cos = worst_cos.max(ulps(c, x.cos()));
+        }
+        println!("sin worst {worst_sin} ulp, cos worst {worst_cos} ulp");
+        assert!(
+            worst_sin <= 2 && worst_cos <= 2,
+            "sin {worst_sin} ulp, cos {worst_cos} ulp"
+        );
+    }
+
+    #[test]
+    fn sin_cos_special_values() {
+        assert_eq!(sin_cos_one(0.0), (0.0, 1.0));
+        let (s, c) = sin_cos_one(f64::NAN);
+        assert!(s.is_nan() && c.is_nan());
+        assert!(sin_cos_one(f64::INFINITY).0.is_nan());
+    }
 }

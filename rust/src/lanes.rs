@@ -1,86 +1,295 @@
-//! The sweep for `LANES` targets at once. The sweep is a chain of roots and divisions, each
-//! waiting on the last; interleaving independent rows keeps the processor busy meanwhile. Each
-//! lane does what the scalar [`solve_points`](crate::sweep::solve_points) does, operation for
-//! operation, so results are bitwise the same; the one case left to the scalar sweep is a joint
-//! that sits exactly on its moved neighbour (no direction to move it in).
+//! Lanes: `W` rows advanced together, one `f64` each, written as fixed-size arrays.
+//!
+//! Why by hand: every operation is a loop over `W` lanes that the compiler turns into one vector
+//! instruction once the kernel is compiled for AVX-512 (`W = 8`) or AVX2 (`W = 4`) by
+//! [`crate::dispatch`]; the same source with `W = 1` is the single-target solve. Only exactly
+//! rounded IEEE operations are used (`+ - * /`, `sqrt`, comparisons, selects), never a fused
+//! multiply-add or a min/max whose NaN rules differ between instruction sets, so a row's bits do
+//! not depend on the lane width or the CPU.
 
-use crate::chain::{Chain, Vec2};
-use crate::geometry::length;
-use crate::sweep::{boundary, close, fold_with, onto_boundary, reach, Status};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
-/// Rows solved together.
-pub const LANES: usize = 4;
+/// `W` doubles, one per row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct F<const W: usize>(pub [f64; W]);
 
-/// Solves the targets of `LANES` rows from their seed points `old[lane]` into `new[joint][lane]`.
-///
-/// Returns each lane's status, or `None` for a lane the scalar sweep must solve (its `new`
-/// entries are then meaningless, as are those of an unreachable lane).
-pub fn solve_lanes(
-    chain: &Chain,
-    old: [&[Vec2]; LANES],
-    targets: [Vec2; LANES],
-    clamp: bool,
-    new: &mut [[Vec2; LANES]],
-) -> [Option<Status>; LANES] {
-    let n = chain.n();
-    debug_assert!(new.len() == n + 1 && old.iter().all(|o| o.len() == n + 1));
-    let mut status = [Some(Status::Solved); LANES];
-    // Lanes whose remaining joints are already placed (folded, unreachable or left to scalar).
-    let mut done = [false; LANES];
-    for lane in 0..LANES {
-        let goal = reach(chain, targets[lane], old[lane][n]);
-        new[n][lane] = goal.point;
-        if !goal.reachable {
-            status[lane] = Some(if clamp {
-                Status::Clamped
-            } else {
-                Status::Unreachable
-            });
-            done[lane] = !clamp;
-        }
-        if let (false, Some(side)) = (done[lane], goal.side) {
-            fold_lane(chain, n, side, new, lane);
-            done[lane] = true;
-        }
-    }
-    for k in (2..n).rev() {
-        let link = chain.length(k + 1);
-        for lane in 0..LANES {
-            let next = new[k + 1][lane];
-            let offset = old[lane][k] - next;
-            let len = length(offset);
-            let candidate = next + offset * (link / len);
-            if done[lane] {
-                continue;
-            }
-            if len == 0.0 {
-                (status[lane], done[lane]) = (None, true);
-            } else if let Some(side) = boundary(chain, k, candidate) {
-                new[k][lane] = onto_boundary(chain, k, side, next, link, old[lane][k]);
-                fold_lane(chain, k, side, new, lane);
-                done[lane] = true;
-            } else {
-                new[k][lane] = candidate;
+/// `W` lane masks: all ones (true) or all zeros (false) per lane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct M<const W: usize>(pub [u64; W]);
+
+macro_rules! lanewise {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<const W: usize> $trait for F<W> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, other: Self) -> Self {
+                F(std::array::from_fn(|i| self.0[i] $op other.0[i]))
             }
         }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+impl<const W: usize> Neg for F<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        F(self.0.map(|x| -x))
     }
-    for lane in 0..LANES {
-        if !done[lane] {
-            new[1][lane] = close(chain, new[2][lane], old[lane][1]);
-            new[0][lane] = Vec2::zeros();
-        }
-    }
-    status
 }
 
-/// Folds lane `lane` below joint `k` (see the scalar sweep's `fold`).
-fn fold_lane(
-    chain: &Chain,
-    k: usize,
-    side: crate::sweep::Boundary,
-    new: &mut [[Vec2; LANES]],
-    lane: usize,
-) {
-    let top = new[k][lane];
-    fold_with(chain, k, side, top, |j, point| new[j][lane] = point);
+impl<const W: usize> Mul<f64> for F<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, k: f64) -> Self {
+        self * F::splat(k)
+    }
+}
+
+/// A mask lane from a comparison.
+#[inline(always)]
+fn lane(condition: bool) -> u64 {
+    (condition as u64).wrapping_neg()
+}
+
+impl<const W: usize> F<W> {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub fn splat(x: f64) -> Self {
+        F([x; W])
+    }
+
+    /// Lane `i` is `f(i)`.
+    #[inline(always)]
+    pub fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+        F(std::array::from_fn(f))
+    }
+
+    /// Square root, exactly rounded.
+    #[inline(always)]
+    pub fn sqrt(self) -> Self {
+        F(self.0.map(f64::sqrt))
+    }
+
+    /// `|x|` (clears the sign bit).
+    #[inline(always)]
+    pub fn abs(self) -> Self {
+        self.bits_map(|b| b & !SIGN)
+    }
+
+    /// `|self|` with the sign of `sign`.
+    #[inline(always)]
+    pub fn copysign(self, sign: Self) -> Self {
+        F(std::array::from_fn(|i| {
+            f64::from_bits((self.0[i].to_bits() & !SIGN) | (sign.0[i].to_bits() & SIGN))
+        }))
+    }
+
+    /// Applies `f` to each lane's bits.
+    #[inline(always)]
+    pub fn bits_map(self, f: impl Fn(u64) -> u64) -> Self {
+        F(self.0.map(|x| f64::from_bits(f(x.to_bits()))))
+    }
+
+    /// The mask of lanes where `f(bits)` holds.
+    #[inline(always)]
+    pub fn bits_test(self, f: impl Fn(u64) -> bool) -> M<W> {
+        M(self.0.map(|x| lane(f(x.to_bits()))))
+    }
+
+    /// `self < other` lane by lane.
+    #[inline(always)]
+    pub fn lt(self, other: Self) -> M<W> {
+        M(std::array::from_fn(|i| lane(self.0[i] < other.0[i])))
+    }
+
+    /// `self <= other` lane by lane.
+    #[inline(always)]
+    pub fn le(self, other: Self) -> M<W> {
+        M(std::array::from_fn(|i| lane(self.0[i] <= other.0[i])))
+    }
+
+    /// `self > other` lane by lane.
+    #[inline(always)]
+    pub fn gt(self, other: Self) -> M<W> {
+        other.lt(self)
+    }
+
+    /// `self >= other` lane by lane.
+    #[inline(always)]
+    pub fn ge(self, other: Self) -> M<W> {
+        other.le(self)
+    }
+
+    /// `self == other` lane by lane.
+    #[inline(always)]
+    pub fn eq(self, other: Self) -> M<W> {
+        M(std::array::from_fn(|i| lane(self.0[i] == other.0[i])))
+    }
+
+    /// Lanes that are neither infinite nor NaN.
+    #[inline(always)]
+    pub fn finite(self) -> M<W> {
+        self.bits_test(|b| b & EXPONENT != EXPONENT)
+    }
+
+    /// The larger lane value, for values known not to be NaN.
+    #[inline(always)]
+    pub fn max(self, other: Self) -> Self {
+        self.lt(other).select(other, self)
+    }
+
+    /// The smaller lane value, for values known not to be NaN.
+    #[inline(always)]
+    pub fn min(self, other: Self) -> Self {
+        other.lt(self).select(other, self)
+    }
+}
+
+const SIGN: u64 = 1 << 63;
+const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+
+impl<const W: usize> M<W> {
+    /// Every lane `value`.
+    #[inline(always)]
+    pub fn splat(value: bool) -> Self {
+        M([lane(value); W])
+    }
+
+    /// Lane `i` is `f(i)`.
+    #[inline(always)]
+    pub fn from_fn(mut f: impl FnMut(usize) -> bool) -> Self {
+        M(std::array::from_fn(|i| lane(f(i))))
+    }
+
+    /// `if_true` where the mask is set, `if_false` elsewhere.
+    #[inline(always)]
+    pub fn select(self, if_true: F<W>, if_false: F<W>) -> F<W> {
+        F(std::array::from_fn(|i| {
+            let m = self.0[i];
+            f64::from_bits((if_true.0[i].to_bits() & m) | (if_false.0[i].to_bits() & !m))
+        }))
+    }
+
+    /// Whether any lane is set (the branch the kernel takes for rare cases).
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        self.0.iter().fold(0, |acc, m| acc | m) != 0
+    }
+
+    /// Whether every lane is set.
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        self.0.iter().fold(u64::MAX, |acc, m| acc & m) == u64::MAX
+    }
+
+    /// Whether lane `i` is set.
+    #[inline(always)]
+    pub fn get(self, i: usize) -> bool {
+        self.0[i] != 0
+    }
+}
+
+impl<const W: usize> BitAnd for M<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, other: Self) -> Self {
+        M(std::array::from_fn(|i| self.0[i] & other.0[i]))
+    }
+}
+
+impl<const W: usize> BitOr for M<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, other: Self) -> Self {
+        M(std::array::from_fn(|i| self.0[i] | other.0[i]))
+    }
+}
+
+impl<const W: usize> Not for M<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        M(self.0.map(|m| !m))
+    }
+}
+
+/// `W` points of the plane, one per row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct P<const W: usize> {
+    pub x: F<W>,
+    pub y: F<W>,
+}
+
+impl<const W: usize> P<W> {
+    /// `(x, y)` lanes.
+    #[inline(always)]
+    pub fn new(x: F<W>, y: F<W>) -> Self {
+        Self { x, y }
+    }
+
+    /// The origin in every lane.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self::new(F::splat(0.0), F::splat(0.0))
+    }
+
+    /// `|p|^2`.
+    #[inline(always)]
+    pub fn norm_squared(self) -> F<W> {
+        self.x * self.x + self.y * self.y
+    }
+
+    /// `|p|`: `sqrt(x^2 + y^2)` has no cancellation, so it is as accurate as `hypot` for every
+    /// length an arm scaled into `2^-300..2^300` can have, at a fraction of its cost.
+    #[inline(always)]
+    pub fn norm(self) -> F<W> {
+        self.norm_squared().sqrt()
+    }
+
+    /// `self . other`.
+    #[inline(always)]
+    pub fn dot(self, other: Self) -> F<W> {
+        self.x * other.x + self.y * other.y
+    }
+
+    /// `p` scaled by `k`, lane by lane.
+    #[inline(always)]
+    pub fn scale(self, k: F<W>) -> Self {
+        Self::new(self.x * k, self.y * k)
+    }
+
+    /// `p` turned by +90 degrees: its left side.
+    #[inline(always)]
+    pub fn left(self) -> Self {
+        Self::new(-self.y, self.x)
+    }
+
+    /// `if_true` where `mask` is set, `self` elsewhere.
+    #[inline(always)]
+    pub fn replace(self, mask: M<W>, if_true: Self) -> Self {
+        Self::new(
+            mask.select(if_true.x, self.x),
+            mask.select(if_true.y, self.y),
+        )
+    }
+}
+
+impl<const W: usize> Add for P<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, other: Self) -> Self {
+        Self::new(self.x + other.x, self.y + other.y)
+    }
+}
+
+impl<const W: usize> Sub for P<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, other: Self) -> Self {
+        Self::new(self.x - other.x, self.y - other.y)
+    }
 }

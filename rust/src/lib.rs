@@ -1,27 +1,37 @@
 //! planarik: exact, iteration-free geometric inverse kinematics and motion planning for
 //! redundant planar manipulators.
 //!
-//! The pure core ([`chain`], [`sweep`], [`manipulability`], [`batch`]) knows nothing of Python;
-//! the binding in `python.rs` (feature `python`) only converts arrays and errors.
+//! Layers, each using only those above it: the arm ([`Chain`]) and plane geometry; the lanes
+//! and the one kernel (the sweep, forward kinematics and manipulability, `W` rows at a time);
+//! the options and input layout checks; the SIMD dispatch, thread pools and the engine's jobs;
+//! the entry points ([`solve_one`], [`solve_batch_into`], [`plan_batch_into`],
+//! [`manipulability_into`], [`forward_kinematics_into`]); and the Python binding (feature
+//! `python`), which only converts arrays and errors.
 
-pub mod batch;
-pub mod chain;
-pub mod error;
-pub mod fastmath;
-pub mod geometry;
-pub mod lanes;
-pub mod manipulability;
-pub mod parallel;
-pub mod plan;
-pub mod poses;
-pub mod shapes;
-pub mod single;
-pub mod solver;
-pub mod sweep;
-pub mod validate;
+mod api;
+mod chain;
+mod dispatch;
+mod engine;
+mod error;
+mod fastmath;
+mod geometry;
+mod kernel;
+mod lanes;
+mod layout;
+mod parallel;
+mod policy;
 
 #[cfg(feature = "python")]
 mod python;
 
+pub use api::{
+    forward_kinematics_into, manipulability_into, plan_batch_into, plan_shape, pose_count,
+    solve_batch_into, solve_one, solve_rows, PlanOut, Single,
+};
 pub use chain::{Chain, Vec2};
+pub use dispatch::SimdPath;
+pub use engine::Run;
 pub use error::{Error, Result};
+pub use kernel::{Status, REACH_TOLERANCE};
+pub use layout::{check_lengths_shape, ArrayRef};
+pub use policy::{threads, Seeding, Unreachable, Wrt, MAX_THREADS};

@@ -1,14 +1,20 @@
-//! Row-parallel execution: split output buffers into blocks of whole rows and run a kernel on
-//! each block, on all cores or on a pool of a chosen size. Every row is computed by the same code
-//! whatever the split, so results do not depend on the thread count.
+//! Row-parallel execution: output buffers cut into blocks of whole rows, a kernel run on each
+//! block on a thread pool, and a caller that can stop the job between blocks.
+//!
+//! Every row is computed by the same code whatever the split, so results do not depend on the
+//! thread count. The pools are planarik's own, not rayon's global one, so that a process forked
+//! after using them (Linux's default for `multiprocessing`) builds fresh ones instead of waiting
+//! forever on threads that do not exist in the child.
 
 use crate::error::{Error, Result};
 use rayon::{ThreadPool, ThreadPoolBuilder};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::Duration;
 
 /// Output rows of a row-major buffer: `data.len() / width` rows of `width` entries.
 #[derive(Debug)]
-pub struct Rows<'a, T> {
+pub(crate) struct Rows<'a, T> {
     /// The flat buffer.
     pub data: &'a mut [T],
     /// Entries per row.
@@ -23,7 +29,7 @@ impl<'a, T> Rows<'a, T> {
 }
 
 /// Output buffers that can be cut between rows; tuples cut all their members at the same row.
-pub trait SplitRows: Send + Sized {
+pub(crate) trait SplitRows: Send + Sized {
     /// The number of rows.
     fn rows(&self) -> usize;
     /// The rows before `at` and the rows from `at`.
@@ -37,6 +43,22 @@ impl<T: Send> SplitRows for Rows<'_, T> {
     fn split(self, at: usize) -> (Self, Self) {
         let (head, tail) = self.data.split_at_mut(at * self.width);
         (Rows::new(head, self.width), Rows::new(tail, self.width))
+    }
+}
+
+/// An optional output: cut when present.
+impl<A: SplitRows> SplitRows for Option<A> {
+    fn rows(&self) -> usize {
+        self.as_ref().map_or(usize::MAX, SplitRows::rows)
+    }
+    fn split(self, at: usize) -> (Self, Self) {
+        match self {
+            Some(a) => {
+                let (head, tail) = a.split(at);
+                (Some(head), Some(tail))
+            }
+            None => (None, None),
+        }
     }
 }
 
@@ -60,17 +82,29 @@ impl<A: SplitRows, B: SplitRows, C: SplitRows> SplitRows for (A, B, C) {
     }
 }
 
-/// Rows per block for rows costing about `cost` units each: blocks of ~32k units amortise the
-/// per-block scratch allocation and scheduling while leaving many blocks to balance.
-pub fn block_rows(cost: usize) -> usize {
-    (32_768 / cost.max(1)).max(1)
+/// Rows per block for rows costing about `cost` link-solves each: blocks of ~32k amortise the
+/// per-block scratch and scheduling, stay well under a millisecond (so a stop request is seen
+/// quickly), and leave many blocks to balance; never fewer rows than the widest lane group.
+pub(crate) fn block_rows(cost: usize) -> usize {
+    (32_768 / cost.max(1)).max(16)
 }
+
+/// How often the caller asks whether to stop while the workers run.
+const POLL: Duration = Duration::from_millis(20);
 
 /// Runs `kernel(first_row, block)` over blocks of at most `grain` rows of `out`.
 ///
-/// `threads = None` uses rayon's global pool (all cores, or `RAYON_NUM_THREADS`), `Some(k)` a
-/// pool of `k` threads kept for later calls. A job of one block runs on the calling thread.
-pub fn for_each_block<O, F>(threads: Option<usize>, out: O, grain: usize, kernel: F) -> Result<()>
+/// `threads = None` uses the default pool (`RAYON_NUM_THREADS`, else all cores), `Some(k)` a
+/// pool of `min(k, cores)` threads. A job of one block runs on the calling thread. Otherwise the
+/// calling thread waits, asking `interrupted()` every 20 ms; once it says yes, no further block
+/// starts and the call fails with [`Error::Interrupted`] (what was written is to be discarded).
+pub(crate) fn for_each_block<O, F>(
+    threads: Option<usize>,
+    interrupted: &(dyn Fn() -> bool + Sync),
+    out: O,
+    grain: usize,
+    kernel: F,
+) -> Result<()>
 where
     O: SplitRows,
     F: Fn(usize, O) + Sync,
@@ -80,59 +114,142 @@ where
         kernel(0, out);
         return Ok(());
     }
-    match threads {
-        None => split_and_run(out, 0, grain, &kernel),
-        Some(k) => pool(k)?.install(|| split_and_run(out, 0, grain, &kernel)),
+    let blocks = split_into_blocks(out, grain);
+    if threads == Some(1) {
+        for (first, block) in blocks {
+            if interrupted() {
+                return Err(Error::Interrupted);
+            }
+            kernel(first, block);
+        }
+        return Ok(());
+    }
+    let pool = pool(threads)?;
+    let stop = AtomicBool::new(false);
+    let remaining = AtomicUsize::new(blocks.len());
+    let finished = (Mutex::new(()), Condvar::new());
+    pool.in_place_scope(|scope| {
+        for (first, block) in blocks {
+            let (kernel, stop, remaining, finished) = (&kernel, &stop, &remaining, &finished);
+            scope.spawn(move |_| {
+                // A guard, so a panicking kernel still counts its block as done.
+                let _done = Done(remaining, finished);
+                if !stop.load(Ordering::Relaxed) {
+                    kernel(first, block);
+                }
+            });
+        }
+        let mut guard = finished.0.lock().unwrap_or_else(|e| e.into_inner());
+        while remaining.load(Ordering::Acquire) > 0 {
+            guard = match finished.1.wait_timeout(guard, POLL) {
+                Ok((guard, _)) => guard,
+                Err(poisoned) => poisoned.into_inner().0,
+            };
+            if !stop.load(Ordering::Relaxed) && interrupted() {
+                stop.store(true, Ordering::Relaxed);
+            }
+        }
+    });
+    if stop.load(Ordering::Relaxed) {
+        return Err(Error::Interrupted);
     }
     Ok(())
 }
 
-fn split_and_run<O: SplitRows, F: Fn(usize, O) + Sync>(
-    out: O,
-    first: usize,
-    grain: usize,
-    kernel: &F,
-) {
-    let rows = out.rows();
-    if rows <= grain {
-        kernel(first, out);
-        return;
+/// Counts a block as done and wakes the waiting caller, however the block ends.
+struct Done<'a>(&'a AtomicUsize, &'a (Mutex<()>, Condvar));
+
+impl Drop for Done<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::AcqRel);
+        let _lock = self.1 .0.lock();
+        self.1 .1.notify_all();
     }
-    let half = rows / 2;
-    let (head, tail) = out.split(half);
-    rayon::join(
-        || split_and_run(head, first, grain, kernel),
-        || split_and_run(tail, first + half, grain, kernel),
-    );
 }
 
-/// How many pools (of distinct sizes) are kept for later calls.
-const KEPT_POOLS: usize = 4;
-
-/// The pools built so far, by size, oldest first.
-type Pools = Vec<(usize, Arc<ThreadPool>)>;
-
-/// A pool of `k` threads, built once per size and kept: building one costs far more than a
-/// small batch.
-fn pool(k: usize) -> Result<Arc<ThreadPool>> {
-    static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
-    let mut pools = POOLS
-        .get_or_init(|| Mutex::new(Vec::new()))
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
-    if let Some((_, found)) = pools.iter().find(|(size, _)| *size == k) {
-        return Ok(Arc::clone(found));
+/// `out` cut into blocks of `grain` rows, with the index of each block's first row.
+fn split_into_blocks<O: SplitRows>(mut out: O, grain: usize) -> Vec<(usize, O)> {
+    let mut blocks = Vec::with_capacity(out.rows().div_ceil(grain));
+    let mut first = 0;
+    while out.rows() > grain {
+        let (head, tail) = out.split(grain);
+        blocks.push((first, head));
+        first += grain;
+        out = tail;
     }
-    let built = ThreadPoolBuilder::new()
-        .num_threads(k)
+    blocks.push((first, out));
+    blocks
+}
+
+/// The pools of this process: the default one and a few of other sizes, rebuilt after a fork.
+struct Pools {
+    pid: u32,
+    default: Option<Arc<ThreadPool>>,
+    /// Pools of other sizes, most recently used last.
+    sized: Vec<(usize, Arc<ThreadPool>)>,
+}
+
+/// How many pools of sizes other than the default one are kept.
+const KEPT_POOLS: usize = 2;
+
+/// The pool for `threads`, built on first use and kept; never cached when it cannot start.
+fn pool(threads: Option<usize>) -> Result<Arc<ThreadPool>> {
+    static POOLS: Mutex<Option<Pools>> = Mutex::new(None);
+    let mut pools = POOLS.lock().unwrap_or_else(|e| e.into_inner());
+    let pid = std::process::id();
+    if pools.as_ref().is_some_and(|p| p.pid != pid) {
+        // A forked child: the parent's workers do not exist here. Leak the pools (dropping one
+        // would signal threads that are not there) and build new ones.
+        if let Some(stale) = pools.take() {
+            std::mem::forget(stale);
+        }
+    }
+    let pools = pools.get_or_insert_with(|| Pools {
+        pid,
+        default: None,
+        sized: Vec::new(),
+    });
+    let default_size = default_threads();
+    let size = threads.map_or(default_size, |k| k.min(cores()));
+    if size == default_size {
+        if let Some(pool) = &pools.default {
+            return Ok(Arc::clone(pool));
+        }
+        let built = build(size)?;
+        pools.default = Some(Arc::clone(&built));
+        return Ok(built);
+    }
+    if let Some(at) = pools.sized.iter().position(|(k, _)| *k == size) {
+        let entry = pools.sized.remove(at);
+        pools.sized.push(entry);
+    } else {
+        if pools.sized.len() >= KEPT_POOLS {
+            pools.sized.remove(0);
+        }
+        pools.sized.push((size, build(size)?));
+    }
+    Ok(Arc::clone(&pools.sized[pools.sized.len() - 1].1))
+}
+
+fn build(size: usize) -> Result<Arc<ThreadPool>> {
+    ThreadPoolBuilder::new()
+        .num_threads(size)
         .thread_name(|i| format!("planarik-{i}"))
         .build()
-        .map_err(|e| Error::ThreadPool(e.to_string()))?;
-    let built = Arc::new(built);
-    // Keep a few sizes: a caller sweeping over thread counts must not pile up idle threads.
-    if pools.len() >= KEPT_POOLS {
-        pools.remove(0);
-    }
-    pools.push((k, Arc::clone(&built)));
-    Ok(built)
+        .map(Arc::new)
+        .map_err(|e| Error::ThreadPool(format!("{size} threads: {e}")))
+}
+
+/// The number of cores this process may run on.
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The default pool's size: `RAYON_NUM_THREADS` if it is a positive integer, else the cores.
+fn default_threads() -> usize {
+    std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|&k| k > 0)
+        .unwrap_or_else(cores)
 }

@@ -1,118 +1,108 @@
-//! The Python binding `planarik._core`: converts numpy arrays to slices, runs the core with the
-//! GIL released, and turns core errors into planarik's exceptions. No math lives here.
+//! The Python binding `planarik._core`: a frozen `Arm` holding the validated chain, whose
+//! methods borrow numpy arrays, run the engine with the GIL released (and stop it on Ctrl-C),
+//! and return new numpy arrays. Core errors become planarik's exceptions through one `From`.
+//! No math lives here.
 
-use crate::batch::{self, Seeding, Unreachable};
-use crate::manipulability::Wrt;
-use crate::shapes::{self, check_lengths_shape, ArrayRef};
-use crate::single;
-use crate::validate::check_threads;
+use crate::api::{self, PlanOut};
+use crate::dispatch::SimdPath;
+use crate::engine::Run;
+use crate::layout::{check_lengths_shape, ArrayRef};
+use crate::policy::{self, Seeding, Unreachable, Wrt};
 use crate::{Chain, Error};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{
-    IntoPyArray, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
+    IntoPyArray, PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
     PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::PyTuple;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Mutex;
+
+pyo3::import_exception!(planarik.errors, PlanarikError);
+pyo3::import_exception!(planarik.errors, InvalidInputError);
+pyo3::import_exception!(planarik.errors, ShapeError);
+pyo3::import_exception!(planarik.errors, UnreachableTargetError);
+
+impl From<Error> for PyErr {
+    fn from(error: Error) -> PyErr {
+        let message = error.to_string();
+        match error {
+            Error::Shape { .. } | Error::TooFewLinks { .. } => ShapeError::new_err(message),
+            Error::NonFinite { .. }
+            | Error::NonPositiveLength { .. }
+            | Error::BadOption { .. }
+            | Error::ReachOverflow => InvalidInputError::new_err(message),
+            Error::ThreadPool(_) => PlanarikError::new_err(message),
+            Error::Interrupted => PyKeyboardInterrupt::new_err(message),
+            Error::Unreachable {
+                index,
+                distance,
+                inner,
+                outer,
+                ..
+            } => {
+                let index = (!index.is_empty()).then_some(index); // a single target has none
+                UnreachableTargetError::new_err((message, index, distance, inner, outer))
+            }
+        }
+    }
+}
 
 type F64Array<'py> = PyReadonlyArrayDyn<'py, f64>;
 type Out<'py, T> = Bound<'py, PyArrayDyn<T>>;
 
-/// The contiguous entries of `array`, or a planarik error naming `arg`.
-fn entries<'a>(py: Python<'_>, arg: &str, array: &'a F64Array<'_>) -> PyResult<&'a [f64]> {
+/// The contiguous entries of `array`, or an error naming `arg`.
+fn entries<'a>(arg: &str, array: &'a F64Array<'_>) -> PyResult<&'a [f64]> {
     array.as_slice().map_err(|_| {
-        exception(
-            py,
-            "InvalidInputError",
-            format!("{arg}: expected a C-contiguous float64 array"),
-        )
+        InvalidInputError::new_err(format!("{arg}: expected a C-contiguous float64 array"))
     })
 }
 
 /// Borrows `array` as a core array.
-fn borrow<'a>(py: Python<'_>, arg: &str, array: &'a F64Array<'_>) -> PyResult<ArrayRef<'a>> {
-    Ok(ArrayRef::new(entries(py, arg, array)?, array.shape()))
+fn borrow<'a>(arg: &str, array: &'a F64Array<'_>) -> PyResult<ArrayRef<'a>> {
+    Ok(ArrayRef::new(entries(arg, array)?, array.shape()))
 }
 
-/// The validated arm of `lengths`.
-fn chain_of(py: Python<'_>, lengths: &F64Array<'_>) -> PyResult<Chain> {
-    check_lengths_shape(lengths.shape()).map_err(|e| to_pyerr(py, e))?;
-    Chain::new(entries(py, "lengths", lengths)?).map_err(|e| to_pyerr(py, e))
+/// The planarik internal error for a panic: no panic crosses into Python.
+fn panicked() -> PyErr {
+    PyRuntimeError::new_err("planarik internal error: the core panicked (a bug; please report it)")
 }
 
-/// Runs `job` with the GIL released; a core error or a panic becomes a Python exception.
-fn detached<T: Send>(py: Python<'_>, job: impl FnOnce() -> crate::Result<T> + Send) -> PyResult<T> {
-    let outcome = py.detach(|| catch_unwind(AssertUnwindSafe(job)));
-    settle(py, outcome)
-}
-
-/// A core result, or the exception for its error or panic: no panic crosses into Python.
-fn settle<T>(py: Python<'_>, outcome: std::thread::Result<crate::Result<T>>) -> PyResult<T> {
+/// Runs `job` with the GIL released on `threads`, asking Python between blocks whether a signal
+/// (Ctrl-C) arrived; if so the job stops and the signal's exception is raised.
+fn detached<T: Send>(
+    py: Python<'_>,
+    threads: Option<i64>,
+    job: impl FnOnce(&Run<'_>) -> crate::Result<T> + Send,
+) -> PyResult<T> {
+    let threads = policy::threads(threads)?;
+    let raised: Mutex<Option<PyErr>> = Mutex::new(None);
+    let interrupted = || {
+        Python::attach(|py| match py.check_signals() {
+            Ok(()) => false,
+            Err(error) => {
+                *raised.lock().unwrap_or_else(|e| e.into_inner()) = Some(error);
+                true
+            }
+        })
+    };
+    let run = Run {
+        threads,
+        path: None,
+        interrupted: &interrupted,
+    };
+    let outcome = py.detach(|| catch_unwind(AssertUnwindSafe(|| job(&run))));
     match outcome {
         Ok(Ok(value)) => Ok(value),
-        Ok(Err(error)) => Err(to_pyerr(py, error)),
-        Err(_) => Err(PyRuntimeError::new_err(
-            "planarik internal error: the core panicked (a bug; please report it)",
-        )),
-    }
-}
-
-/// An instance of `planarik.errors.<class>` with `message`; plain `ValueError` if that module
-/// cannot be imported (the core used on its own).
-fn exception(py: Python<'_>, class: &str, message: String) -> PyErr {
-    exception_with(py, class, message, |_| Ok(()))
-}
-
-/// As [`exception`], with keyword attributes that `details` puts in a dict.
-fn exception_with(
-    py: Python<'_>,
-    class: &str,
-    message: String,
-    details: impl FnOnce(&Bound<'_, PyDict>) -> PyResult<()>,
-) -> PyErr {
-    let built = py
-        .import("planarik.errors")
-        .and_then(|module| module.getattr(class))
-        .and_then(|cls| {
-            let kwargs = PyDict::new(py);
-            details(&kwargs)?;
-            cls.call((message.clone(),), Some(&kwargs))
-        });
-    match built {
-        Ok(instance) => PyErr::from_value(instance),
-        Err(_) => PyValueError::new_err(message),
-    }
-}
-
-/// The planarik exception for a core error.
-fn to_pyerr(py: Python<'_>, error: Error) -> PyErr {
-    let message = error.to_string();
-    let class = match error {
-        Error::Shape { .. } | Error::TooFewLinks { .. } => "ShapeError",
-        Error::NonFinite { .. } | Error::NonPositiveLength { .. } | Error::BadOption { .. } => {
-            "InvalidInputError"
+        Ok(Err(Error::Interrupted)) => {
+            let raised = raised.lock().unwrap_or_else(|e| e.into_inner()).take();
+            Err(raised.unwrap_or_else(|| Error::Interrupted.into()))
         }
-        Error::ThreadPool(_) => "PlanarikError",
-        Error::ReachOverflow => "InvalidInputError",
-        Error::Unreachable {
-            index,
-            distance,
-            inner,
-            outer,
-            ..
-        } => {
-            return exception_with(py, "UnreachableTargetError", message, |kwargs| {
-                // A single target has no index.
-                kwargs.set_item("index", (!index.is_empty()).then_some(index))?;
-                kwargs.set_item("distance", distance)?;
-                kwargs.set_item("inner", inner)?;
-                kwargs.set_item("outer", outer)
-            });
-        }
-    };
-    exception(py, class, message)
+        Ok(Err(error)) => Err(error.into()),
+        Err(_) => Err(panicked()),
+    }
 }
 
 /// A new zeroed numpy array for the core to fill. numpy's allocator asks the kernel for huge
@@ -140,188 +130,217 @@ fn internal(error: &dyn std::fmt::Display) -> PyErr {
 }
 
 /// A new numpy array of `shape` owning `data` (no copy).
-fn to_numpy<'py, T: numpy::Element>(
-    py: Python<'py>,
-    shape: &[usize],
-    data: Vec<T>,
-) -> PyResult<Out<'py, T>> {
+fn to_numpy<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<Out<'py, f64>> {
     let array = ArrayD::from_shape_vec(IxDyn(shape), data).map_err(|e| internal(&e))?;
     Ok(array.into_pyarray(py))
 }
 
-/// Options that are checked before any work.
-fn threads_of(py: Python<'_>, threads: Option<i64>) -> PyResult<Option<usize>> {
-    check_threads(threads).map_err(|e| to_pyerr(py, e))
+/// A planar arm: its link lengths, validated once (at least two, each finite and `> 0`).
+#[pyclass(frozen, module = "planarik._core")]
+struct Arm {
+    chain: Chain,
+    lengths: Vec<f64>,
 }
 
-#[pyfunction]
-#[pyo3(signature = (lengths, seeds, targets, unreachable = "nan", threads = None))]
-fn solve_batch<'py>(
-    py: Python<'py>,
-    lengths: F64Array<'py>,
-    seeds: F64Array<'py>,
-    targets: F64Array<'py>,
-    unreachable: &str,
-    threads: Option<i64>,
-) -> PyResult<(Out<'py, f64>, Out<'py, u8>)> {
-    let chain = chain_of(py, &lengths)?;
-    let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
-    let threads = threads_of(py, threads)?;
-    let (seeds, targets) = (
-        borrow(py, "seeds", &seeds)?,
-        borrow(py, "targets", &targets)?,
-    );
-    let (_, rows) = shapes::solve_inputs(chain.n(), seeds, targets).map_err(|e| to_pyerr(py, e))?;
-    let (q, status) = (
-        zeros::<f64>(py, &[rows, chain.n()]),
-        zeros::<u8>(py, &[rows]),
-    );
-    {
-        let (mut q_rw, mut status_rw) = (writer(&q)?, writer(&status)?);
-        let (q_out, status_out) = (slice_mut(&mut q_rw)?, slice_mut(&mut status_rw)?);
-        detached(py, || {
-            batch::solve_batch_into(&chain, seeds, targets, policy, threads, q_out, status_out)
-        })?;
+#[pymethods]
+impl Arm {
+    #[new]
+    fn new(lengths: F64Array<'_>) -> PyResult<Self> {
+        check_lengths_shape(lengths.shape())?;
+        let values = entries("lengths", &lengths)?.to_vec();
+        let chain = Chain::new(&values)?;
+        Ok(Self {
+            chain,
+            lengths: values,
+        })
     }
-    Ok((q, status))
-}
 
-#[pyfunction]
-#[pyo3(signature = (
-    lengths, q0, paths, seeding = "initial", unreachable = "nan", threads = None, one_path = false
-))]
-#[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
-fn plan_batch<'py>(
-    py: Python<'py>,
-    lengths: F64Array<'py>,
-    q0: F64Array<'py>,
-    paths: F64Array<'py>,
-    seeding: &str,
-    unreachable: &str,
-    threads: Option<i64>,
-    one_path: bool,
-) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
-    let chain = chain_of(py, &lengths)?;
-    let seeding = Seeding::parse(seeding).map_err(|e| to_pyerr(py, e))?;
-    let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
-    let threads = threads_of(py, threads)?;
-    let (q0, paths) = (borrow(py, "q0", &q0)?, borrow(py, "paths", &paths)?);
-    // `PlanarArm.plan` takes one `path`: its errors should say so.
-    let named = |e: Error| {
-        if one_path {
-            e.renamed("paths", "path")
-        } else {
-            e
+    /// The link lengths `(n,)`.
+    #[getter]
+    fn lengths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.lengths)
+    }
+
+    /// The number of links.
+    #[getter]
+    fn n(&self) -> usize {
+        self.chain.n()
+    }
+
+    /// The workspace annulus `(inner, outer)`.
+    #[getter]
+    fn reach(&self) -> (f64, f64) {
+        self.chain.workspace()
+    }
+
+    #[pyo3(signature = (seed, target, unreachable = "raise"))]
+    fn solve<'py>(
+        &self,
+        py: Python<'py>,
+        seed: F64Array<'py>,
+        target: F64Array<'py>,
+        unreachable: &str,
+    ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, u8)> {
+        let policy = Unreachable::parse(unreachable)?;
+        let (seed, target) = (borrow("seed", &seed)?, borrow("target", &target)?);
+        // Microseconds of work: releasing the GIL would cost more than it frees.
+        let single = catch_unwind(|| api::solve_one(&self.chain, seed, target, policy))
+            .map_err(|_| panicked())??;
+        let n = self.chain.n();
+        Ok((
+            to_numpy(py, &[n], single.link_angles)?,
+            to_numpy(py, &[n + 1, 2], single.joint_points)?,
+            single.status as u8,
+        ))
+    }
+
+    #[pyo3(signature = (seeds, targets, unreachable = "nan", threads = None))]
+    fn solve_batch<'py>(
+        &self,
+        py: Python<'py>,
+        seeds: F64Array<'py>,
+        targets: F64Array<'py>,
+        unreachable: &str,
+        threads: Option<i64>,
+    ) -> PyResult<(Out<'py, f64>, Out<'py, u8>)> {
+        let policy = Unreachable::parse(unreachable)?;
+        let (seeds, targets) = (borrow("seeds", &seeds)?, borrow("targets", &targets)?);
+        let chain = &self.chain;
+        let rows = api::solve_rows(chain, seeds, targets)?;
+        let (q, status) = (
+            zeros::<f64>(py, &[rows, chain.n()]),
+            zeros::<u8>(py, &[rows]),
+        );
+        {
+            let (mut q_rw, mut status_rw) = (writer(&q)?, writer(&status)?);
+            let (q_out, status_out) = (slice_mut(&mut q_rw)?, slice_mut(&mut status_rw)?);
+            detached(py, threads, |run| {
+                api::solve_batch_into(chain, seeds, targets, policy, run, q_out, status_out)
+            })?;
         }
-    };
-    let layout = shapes::plan_inputs(chain.n(), q0, paths).map_err(|e| to_pyerr(py, named(e)))?;
-    let (b, m) = (layout.batch, layout.points);
-    let q = zeros::<f64>(py, &[b, m, chain.n()]);
-    let (manipulability, status) = (zeros::<f64>(py, &[b, m]), zeros::<u8>(py, &[b, m]));
-    {
-        let (mut q_rw, mut m_rw) = (writer(&q)?, writer(&manipulability)?);
-        let mut status_rw = writer(&status)?;
-        let out = batch::PlanOut {
-            link_angles: slice_mut(&mut q_rw)?,
-            manipulability: slice_mut(&mut m_rw)?,
-            status: slice_mut(&mut status_rw)?,
+        Ok((q, status))
+    }
+
+    #[pyo3(signature = (
+        q0, paths, seeding = "initial", unreachable = "nan", threads = None, one_path = false
+    ))]
+    #[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
+    fn plan_batch<'py>(
+        &self,
+        py: Python<'py>,
+        q0: F64Array<'py>,
+        paths: F64Array<'py>,
+        seeding: &str,
+        unreachable: &str,
+        threads: Option<i64>,
+        one_path: bool,
+    ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
+        let seeding = Seeding::parse(seeding)?;
+        let policy = Unreachable::parse(unreachable)?;
+        let (q0, paths) = (borrow("q0", &q0)?, borrow("paths", &paths)?);
+        // `PlanarArm.plan` takes one `path`: its errors should say so.
+        let named = |e: Error| {
+            if one_path {
+                e.renamed("paths", "path")
+            } else {
+                e
+            }
         };
-        detached(py, || {
-            batch::plan_batch_into(&chain, q0, paths, seeding, policy, threads, out).map_err(named)
-        })?;
+        let chain = &self.chain;
+        let (b, m) = api::plan_shape(chain, q0, paths).map_err(named)?;
+        let q = zeros::<f64>(py, &[b, m, chain.n()]);
+        let (manipulability, status) = (zeros::<f64>(py, &[b, m]), zeros::<u8>(py, &[b, m]));
+        {
+            let (mut q_rw, mut m_rw) = (writer(&q)?, writer(&manipulability)?);
+            let mut status_rw = writer(&status)?;
+            let out = PlanOut {
+                link_angles: slice_mut(&mut q_rw)?,
+                manipulability: slice_mut(&mut m_rw)?,
+                status: slice_mut(&mut status_rw)?,
+            };
+            detached(py, threads, |run| {
+                api::plan_batch_into(chain, q0, paths, seeding, policy, run, out).map_err(named)
+            })?;
+        }
+        Ok((q, manipulability, status))
     }
-    Ok((q, manipulability, status))
-}
 
-#[pyfunction]
-#[pyo3(signature = (lengths, q, wrt = "link", threads = None))]
-fn manipulability<'py>(
-    py: Python<'py>,
-    lengths: F64Array<'py>,
-    q: F64Array<'py>,
-    wrt: &str,
-    threads: Option<i64>,
-) -> PyResult<Out<'py, f64>> {
-    let chain = chain_of(py, &lengths)?;
-    let wrt = Wrt::parse(wrt).map_err(|e| to_pyerr(py, e))?;
-    let threads = threads_of(py, threads)?;
-    let q = borrow(py, "q", &q)?;
-    shapes::pose_rows(chain.n(), q.shape).map_err(|e| to_pyerr(py, e))?;
-    let values = zeros::<f64>(py, &q.shape[..q.shape.len() - 1]);
-    {
-        let mut values_rw = writer(&values)?;
-        let out = slice_mut(&mut values_rw)?;
-        detached(py, || {
-            batch::manipulability_batch_into(&chain, q, wrt, threads, out)
-        })?;
+    #[pyo3(signature = (q, wrt = "link", threads = None))]
+    fn manipulability<'py>(
+        &self,
+        py: Python<'py>,
+        q: F64Array<'py>,
+        wrt: &str,
+        threads: Option<i64>,
+    ) -> PyResult<Out<'py, f64>> {
+        let wrt = Wrt::parse(wrt)?;
+        let q = borrow("q", &q)?;
+        let chain = &self.chain;
+        api::pose_count(chain, q)?;
+        let values = zeros::<f64>(py, &q.shape[..q.shape.len() - 1]);
+        {
+            let mut values_rw = writer(&values)?;
+            let out = slice_mut(&mut values_rw)?;
+            detached(py, threads, |run| {
+                api::manipulability_into(chain, q, wrt, run, out)
+            })?;
+        }
+        Ok(values)
     }
-    Ok(values)
-}
 
-#[pyfunction]
-#[pyo3(signature = (lengths, q, threads = None))]
-fn forward_kinematics<'py>(
-    py: Python<'py>,
-    lengths: F64Array<'py>,
-    q: F64Array<'py>,
-    threads: Option<i64>,
-) -> PyResult<Out<'py, f64>> {
-    let chain = chain_of(py, &lengths)?;
-    let threads = threads_of(py, threads)?;
-    let q = borrow(py, "q", &q)?;
-    shapes::pose_rows(chain.n(), q.shape).map_err(|e| to_pyerr(py, e))?;
-    let mut shape = q.shape[..q.shape.len() - 1].to_vec();
-    shape.extend([chain.n() + 1, 2]);
-    let points = zeros::<f64>(py, &shape);
-    {
-        let mut points_rw = writer(&points)?;
-        let out = slice_mut(&mut points_rw)?;
-        detached(py, || {
-            batch::forward_kinematics_batch_into(&chain, q, threads, out)
-        })?;
+    #[pyo3(signature = (q, threads = None))]
+    fn forward_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: F64Array<'py>,
+        threads: Option<i64>,
+    ) -> PyResult<Out<'py, f64>> {
+        let q = borrow("q", &q)?;
+        let chain = &self.chain;
+        api::pose_count(chain, q)?;
+        let mut shape = q.shape[..q.shape.len() - 1].to_vec();
+        shape.extend([chain.n() + 1, 2]);
+        let points = zeros::<f64>(py, &shape);
+        {
+            let mut points_rw = writer(&points)?;
+            let out = slice_mut(&mut points_rw)?;
+            detached(py, threads, |run| {
+                api::forward_kinematics_into(chain, q, run, out)
+            })?;
+        }
+        Ok(points)
     }
-    Ok(points)
 }
 
+/// The SIMD path every call uses: "avx512", "avx2" or "portable".
 #[pyfunction]
-#[pyo3(signature = (lengths, seed, target, unreachable = "raise"))]
-fn solve_one<'py>(
-    py: Python<'py>,
-    lengths: F64Array<'py>,
-    seed: F64Array<'py>,
-    target: F64Array<'py>,
-    unreachable: &str,
-) -> PyResult<(Out<'py, f64>, Out<'py, f64>, u8)> {
-    let chain = chain_of(py, &lengths)?;
-    let policy = Unreachable::parse(unreachable).map_err(|e| to_pyerr(py, e))?;
-    let (seed, target) = (borrow(py, "seed", &seed)?, borrow(py, "target", &target)?);
-    // Microseconds of work: releasing the GIL would cost more than it frees.
-    let outcome = catch_unwind(|| single::solve_one(&chain, seed, target, policy));
-    let single = settle(py, outcome)?;
-    let n = chain.n();
-    Ok((
-        to_numpy(py, &[n], single.link_angles)?,
-        to_numpy(py, &[n + 1, 2], single.joint_points)?,
-        single.status as u8,
-    ))
+fn simd_path() -> PyResult<&'static str> {
+    Ok(SimdPath::current()?.name())
 }
 
+/// The SIMD paths this CPU can run, widest first.
 #[pyfunction]
-fn reach(py: Python<'_>, lengths: F64Array<'_>) -> PyResult<(f64, f64)> {
-    let chain = chain_of(py, &lengths)?;
-    Ok(chain.workspace())
+fn simd_paths(py: Python<'_>) -> PyResult<Bound<'_, PyTuple>> {
+    let names: Vec<&str> = SimdPath::ALL
+        .into_iter()
+        .filter(|p| p.available())
+        .map(SimdPath::name)
+        .collect();
+    PyTuple::new(py, names)
 }
 
 /// The compiled core of planarik; use the `planarik` package instead.
 #[pymodule]
 mod _core {
     #[pymodule_export]
-    use super::{forward_kinematics, manipulability, plan_batch, reach, solve_batch, solve_one};
+    use super::{simd_path, simd_paths, Arm};
 
     use pyo3::prelude::*;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        // A bad PLANARIK_SIMD is refused at import, not at the first call.
+        super::SimdPath::current()?;
         m.add("__version__", env!("CARGO_PKG_VERSION"))
     }
 }

@@ -2,10 +2,7 @@
 
 mod common;
 
-use common::Rng;
-use planarik::batch::{plan_batch, solve_batch, Seeding, Unreachable};
-use planarik::shapes::ArrayRef;
-use planarik::{Chain, Error};
+use common::*;
 
 fn random_targets(count: usize, reach: f64, seed: u64) -> Vec<f64> {
     let mut rng = Rng(seed);
@@ -172,9 +169,12 @@ fn previous_seeding_skips_an_unreachable_point() {
 }
 
 #[test]
-fn rows_solved_in_lanes_match_the_scalar_sweep_bitwise() {
-    use planarik::sweep::{link_angles, solve_points};
-    use planarik::Vec2;
+fn every_simd_path_and_the_single_solve_give_the_same_bits() {
+    let paths: Vec<SimdPath> = SimdPath::ALL
+        .into_iter()
+        .filter(|p| p.available())
+        .collect();
+    println!("paths on this CPU: {paths:?}");
     let mut rng = Rng(11);
     for trial in 0..200 {
         let n = 2 + trial % 9;
@@ -183,33 +183,32 @@ fn rows_solved_in_lanes_match_the_scalar_sweep_bitwise() {
             lengths[trial % n] *= 6.0; // a hole, so inner-reach corrections happen too
         }
         let arm = Chain::new(&lengths).unwrap();
-        let rows = 37; // not a multiple of the lane count: the scalar tail runs as well
+        let rows = 37; // not a multiple of any lane count: a padded lane group runs as well
         let seeds: Vec<f64> = (0..rows * n).map(|_| rng.range(-3.2, 3.2)).collect();
         let targets = random_targets(rows, arm.reach(), trial as u64 + 100);
-        let batch = solve_batch(
-            &arm,
-            ArrayRef::new(&seeds, &[rows, n]),
-            ArrayRef::new(&targets, &[rows, 2]),
-            Unreachable::Clamp,
-            Some(1),
-        )
-        .unwrap();
-        let (mut old, mut new, mut q) = (
-            vec![Vec2::zeros(); n + 1],
-            vec![Vec2::zeros(); n + 1],
-            vec![0.0; n],
+        let (seeds_shape, targets_shape) = ([rows, n], [rows, 2]);
+        let (s, t) = (
+            ArrayRef::new(&seeds, &seeds_shape),
+            ArrayRef::new(&targets, &targets_shape),
         );
+        let by_path: Vec<Solved> = paths
+            .iter()
+            .map(|&p| {
+                solve_batch_on(&arm, s, t, Unreachable::Clamp, &run(Some(1), Some(p))).unwrap()
+            })
+            .collect();
         for row in 0..rows {
-            arm.joint_points(&seeds[row * n..(row + 1) * n], &mut old);
             let target = Vec2::new(targets[2 * row], targets[2 * row + 1]);
-            let status = solve_points(&arm, &old, target, true, &mut new);
-            link_angles(&new, &mut q);
-            assert_eq!(batch.status[row], status as u8);
-            let got = &batch.link_angles[row * n..(row + 1) * n];
-            assert!(
-                got.iter().zip(&q).all(|(a, b)| a.to_bits() == b.to_bits()),
-                "row {row}"
-            );
+            let (status, _, q) =
+                solve_with_angles(&arm, &seeds[row * n..(row + 1) * n], target, true);
+            for (path, batch) in paths.iter().zip(&by_path) {
+                assert_eq!(batch.status[row], status as u8);
+                let got = &batch.link_angles[row * n..(row + 1) * n];
+                assert!(
+                    got.iter().zip(&q).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "row {row} on {path:?}"
+                );
+            }
         }
     }
 }

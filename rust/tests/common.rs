@@ -1,20 +1,146 @@
-//! Helpers shared by the integration tests.
-#![allow(dead_code)]
+//! Helpers shared by the integration tests: owned-result forms of the entry points.
+#![allow(dead_code, unused_imports)]
 
-use planarik::{Chain, Vec2};
+pub use planarik::{
+    ArrayRef, Chain, Error, PlanOut, Run, Seeding, SimdPath, Status, Unreachable, Vec2, Wrt,
+};
+
+/// Link angles `(B, n)` and statuses `(B,)` of a batch.
+#[derive(Debug)]
+pub struct Solved {
+    pub link_angles: Vec<f64>,
+    pub status: Vec<u8>,
+}
+
+/// Link angles `(B, M, n)`, manipulability and statuses `(B, M)` of a plan.
+#[derive(Debug)]
+pub struct Planned {
+    pub batch: usize,
+    pub link_angles: Vec<f64>,
+    pub manipulability: Vec<f64>,
+    pub status: Vec<u8>,
+}
+
+/// How a test runs a call: threads and, optionally, a SIMD path.
+pub fn run(threads: Option<usize>, path: Option<SimdPath>) -> Run<'static> {
+    Run {
+        threads,
+        path,
+        ..Run::default()
+    }
+}
+
+pub fn solve_batch(
+    chain: &Chain,
+    seeds: ArrayRef<'_>,
+    targets: ArrayRef<'_>,
+    policy: Unreachable,
+    threads: Option<usize>,
+) -> planarik::Result<Solved> {
+    solve_batch_on(chain, seeds, targets, policy, &run(threads, None))
+}
+
+pub fn solve_batch_on(
+    chain: &Chain,
+    seeds: ArrayRef<'_>,
+    targets: ArrayRef<'_>,
+    policy: Unreachable,
+    run: &Run<'_>,
+) -> planarik::Result<Solved> {
+    let rows = planarik::solve_rows(chain, seeds, targets)?;
+    let mut out = Solved {
+        link_angles: vec![0.0; rows * chain.n()],
+        status: vec![0; rows],
+    };
+    planarik::solve_batch_into(
+        chain,
+        seeds,
+        targets,
+        policy,
+        run,
+        &mut out.link_angles,
+        &mut out.status,
+    )?;
+    Ok(out)
+}
+
+pub fn plan_batch(
+    chain: &Chain,
+    q0: ArrayRef<'_>,
+    paths: ArrayRef<'_>,
+    seeding: Seeding,
+    policy: Unreachable,
+    threads: Option<usize>,
+) -> planarik::Result<Planned> {
+    plan_batch_on(chain, q0, paths, seeding, policy, &run(threads, None))
+}
+
+pub fn plan_batch_on(
+    chain: &Chain,
+    q0: ArrayRef<'_>,
+    paths: ArrayRef<'_>,
+    seeding: Seeding,
+    policy: Unreachable,
+    run: &Run<'_>,
+) -> planarik::Result<Planned> {
+    let (batch, points) = planarik::plan_shape(chain, q0, paths)?;
+    let rows = batch * points;
+    let mut out = Planned {
+        batch,
+        link_angles: vec![0.0; rows * chain.n()],
+        manipulability: vec![0.0; rows],
+        status: vec![0; rows],
+    };
+    let buffers = PlanOut {
+        link_angles: &mut out.link_angles,
+        manipulability: &mut out.manipulability,
+        status: &mut out.status,
+    };
+    planarik::plan_batch_into(chain, q0, paths, seeding, policy, run, buffers)?;
+    Ok(out)
+}
+
+/// Manipulability of one pose.
+pub fn manipulability(chain: &Chain, q: &[f64], wrt: Wrt) -> f64 {
+    let mut out = [0.0];
+    let shape = [q.len()];
+    let pose = ArrayRef::new(q, &shape);
+    planarik::manipulability_into(chain, pose, wrt, &Run::default(), &mut out).unwrap();
+    out[0]
+}
 
 /// Solves `target` from link angles `seed`; returns the status and the new joint points.
-pub fn solve(
+pub fn solve(chain: &Chain, seed: &[f64], target: Vec2, clamp: bool) -> (Status, Vec<Vec2>) {
+    let (status, points, _) = solve_with_angles(chain, seed, target, clamp);
+    (status, points)
+}
+
+/// [`solve`], with the link angles too.
+pub fn solve_with_angles(
     chain: &Chain,
     seed: &[f64],
     target: Vec2,
     clamp: bool,
-) -> (planarik::sweep::Status, Vec<Vec2>) {
-    let mut old = vec![Vec2::zeros(); chain.n() + 1];
-    chain.joint_points(seed, &mut old);
-    let mut new = vec![Vec2::zeros(); chain.n() + 1];
-    let status = planarik::sweep::solve_points(chain, &old, target, clamp, &mut new);
-    (status, new)
+) -> (Status, Vec<Vec2>, Vec<f64>) {
+    let policy = if clamp {
+        Unreachable::Clamp
+    } else {
+        Unreachable::Nan
+    };
+    let xy = [target.x, target.y];
+    let single = planarik::solve_one(
+        chain,
+        ArrayRef::new(seed, &[seed.len()]),
+        ArrayRef::new(&xy, &[2]),
+        policy,
+    )
+    .unwrap();
+    let points = single
+        .joint_points
+        .chunks_exact(2)
+        .map(|p| Vec2::new(p[0], p[1]))
+        .collect();
+    (single.status, points, single.link_angles)
 }
 
 /// Asserts every link keeps its length and the end effector is on `target`, to 1e-12 * R_n.

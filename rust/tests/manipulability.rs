@@ -1,13 +1,12 @@
 //! Yoshikawa's manipulability on poses with known values.
 
-use planarik::manipulability::{of_points, Wrt};
-use planarik::{Chain, Vec2};
+mod common;
+
+use common::{Chain, Wrt};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 
 fn of(chain: &Chain, q: &[f64], wrt: Wrt) -> f64 {
-    let mut points = vec![Vec2::zeros(); chain.n() + 1];
-    chain.joint_points(q, &mut points);
-    of_points(&points, wrt)
+    common::manipulability(chain, q, wrt)
 }
 
 #[test]

@@ -1,10 +1,16 @@
-//! The geometric sweep on the edge cases of DESIGN.md section 2.
+//! The geometric sweep on its edge cases (docs/method.md).
 
 mod common;
 
-use common::{assert_exact, solve, Rng};
-use planarik::sweep::{link_angles, Status};
-use planarik::{Chain, Vec2};
+use common::{assert_exact, solve, Chain, Rng, Status, Vec2};
+
+/// Link angles of joint points (libm's `atan2`: an independent reference).
+fn link_angles(points: &[Vec2], q: &mut [f64]) {
+    for (angle, pair) in q.iter_mut().zip(points.windows(2)) {
+        let link = pair[1] - pair[0];
+        *angle = link.y.atan2(link.x);
+    }
+}
 use std::f64::consts::{FRAC_PI_3, PI};
 
 fn paper_arm() -> (Chain, Vec<f64>) {
@@ -17,8 +23,7 @@ fn paper_arm() -> (Chain, Vec<f64>) {
 #[test]
 fn seed_end_effector_gives_the_seed_back() {
     let (arm, q0) = paper_arm();
-    let mut old = vec![Vec2::zeros(); 6];
-    arm.joint_points(&q0, &mut old);
+    let old = arm.joint_points(&q0);
     let (status, new) = solve(&arm, &q0, old[5], false);
     assert_eq!(status, Status::Solved);
     let mut q = [0.0; 5];
@@ -120,8 +125,7 @@ fn inner_check_solves_what_the_outer_check_alone_misses() {
 #[test]
 fn joint_on_its_moved_neighbour_keeps_the_old_link_direction() {
     let (arm, q0) = paper_arm();
-    let mut old = vec![Vec2::zeros(); 6];
-    arm.joint_points(&q0, &mut old);
+    let old = arm.joint_points(&q0);
     // The target is the old joint 4: the line from new joint 5 to old joint 4 has no direction.
     let (status, new) = solve(&arm, &q0, old[4], false);
     assert_eq!(status, Status::Solved);
@@ -153,8 +157,7 @@ fn reach_special_case_keeps_each_joint_inside_its_annulus() {
     let arm = Chain::new(&[1.0, 1.0, 1.0, 1.0, 1.0]).unwrap();
     let seed = [0.2268, 0.2268, 0.2268, 0.2268, 0.0];
     let target = Vec2::new(4.5, 0.0);
-    let mut old = vec![Vec2::zeros(); 6];
-    arm.joint_points(&seed, &mut old);
+    let old = arm.joint_points(&seed);
     let line_candidate = target + (old[4] - target).normalize();
     assert!(
         line_candidate.norm() > arm.outer(4),
@@ -182,11 +185,11 @@ fn clamping_solves_the_nearest_workspace_point() {
     let (status, new) = solve(&arm, &q0, far, true);
     assert_eq!(status, Status::Clamped);
     assert_exact(&arm, &new, far / 50.0 * 15.0);
-    let (status, untouched) = solve(&arm, &q0, far, false);
+    let (status, nothing) = solve(&arm, &q0, far, false);
     assert_eq!(status, Status::Unreachable);
     assert!(
-        untouched.iter().all(|p| *p == Vec2::zeros()),
-        "unreachable must not write"
+        nothing.iter().all(|p| p.x.is_nan() && p.y.is_nan()),
+        "an unreachable target has no pose"
     );
 
     // Huge targets: neither the distance nor the clamp direction may overflow.

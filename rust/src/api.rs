@@ -1,0 +1,295 @@
+//! The entry points: one target, many targets, many paths, many poses. Each checks its inputs
+//! once (shapes, finiteness, the `raise` policy) before any work, then hands the engine a job.
+//! The `_into` forms write into buffers the caller owns (the binding hands numpy's own arrays,
+//! so results need no copy).
+
+use crate::chain::{Chain, Vec2};
+use crate::engine::{self, Independent, PoseOutput, Poses, Previous, Run};
+use crate::error::{format_index, Error, Result};
+use crate::kernel::{goal, sweep, Status};
+use crate::lanes::{F, P};
+use crate::layout::{plan_inputs, pose_rows, single_inputs, solve_inputs, ArrayRef, Broadcast};
+use crate::parallel::Rows;
+use crate::policy::{Seeding, Unreachable, Wrt};
+
+/// The solution of one target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Single {
+    /// Link angles `(n,)`, radians; NaN if unreachable.
+    pub link_angles: Vec<f64>,
+    /// Joint points `(n + 1, 2)` flat, base first; NaN if unreachable.
+    pub joint_points: Vec<f64>,
+    /// The status.
+    pub status: Status,
+}
+
+/// Solves `target` `(2,)` from link angles `seed` `(n,)`: the kernel one row wide, the same
+/// operations as a row of [`solve_batch_into`], without the batch machinery.
+///
+/// ```
+/// use planarik::{solve_one, ArrayRef, Chain, Status, Unreachable};
+/// let arm = Chain::new(&[1.0, 1.0, 1.0]).unwrap();
+/// let (seed, target) = ([1.0, 0.5, 0.0], [1.5, 1.0]);
+/// let s = solve_one(&arm, ArrayRef::new(&seed, &[3]), ArrayRef::new(&target, &[2]), Unreachable::Raise)
+///     .unwrap();
+/// assert_eq!(s.status, Status::Solved);
+/// assert!((s.joint_points[6] - 1.5).abs() < 1e-15 && (s.joint_points[7] - 1.0).abs() < 1e-15);
+/// ```
+pub fn solve_one(
+    chain: &Chain,
+    seed: ArrayRef<'_>,
+    target: ArrayRef<'_>,
+    policy: Unreachable,
+) -> Result<Single> {
+    let n = chain.n();
+    single_inputs(n, seed, target)?;
+    let user_target = Vec2::new(target.data[0], target.data[1]);
+    if policy == Unreachable::Raise {
+        refuse_unreachable(chain, "target", target.data, |_| Vec::new())?;
+    }
+    let mut old = vec![P::<1>::zero(); n + 1];
+    crate::kernel::joint_points(chain, |i| F([seed.data[i]]), |k, p| old[k] = p);
+    let internal = chain.internal(user_target);
+    let target = P::new(F([internal.x]), F([internal.y]));
+    let mut q = vec![f64::NAN; n];
+    let mut points = vec![f64::NAN; 2 * (n + 1)];
+    let scale = chain.scale();
+    let (end, [status]) = sweep(
+        chain,
+        &old,
+        target,
+        policy == Unreachable::Clamp,
+        |k, p, angle| {
+            q[k] = angle.0[0];
+            points[2 * k] = p.x.0[0] * scale;
+            points[2 * k + 1] = p.y.0[0] * scale;
+        },
+    );
+    points[2 * n] = end.x.0[0] * scale;
+    points[2 * n + 1] = end.y.0[0] * scale;
+    if status == Status::Unreachable {
+        q.fill(f64::NAN);
+        points.fill(f64::NAN);
+    }
+    Ok(Single {
+        link_angles: q,
+        joint_points: points,
+        status,
+    })
+}
+
+/// The rows of a batch of targets: how many, given seeds `(n,)` or `(B, n)` and targets
+/// `(B, 2)`; fails as [`solve_batch_into`] would on their shapes and values.
+pub fn solve_rows(chain: &Chain, seeds: ArrayRef<'_>, targets: ArrayRef<'_>) -> Result<usize> {
+    solve_inputs(chain.n(), seeds, targets).map(|(_, rows)| rows)
+}
+
+/// Solves `targets` `(B, 2)` from `seeds` (link angles, `(n,)` shared by all or `(B, n)`) into
+/// `link_angles` `(B, n)` (NaN rows for unreachable targets) and `status` `(B,)`.
+pub fn solve_batch_into(
+    chain: &Chain,
+    seeds: ArrayRef<'_>,
+    targets: ArrayRef<'_>,
+    policy: Unreachable,
+    run: &Run<'_>,
+    link_angles: &mut [f64],
+    status: &mut [u8],
+) -> Result<()> {
+    let n = chain.n();
+    let (seeds, batch) = solve_inputs(n, seeds, targets)?;
+    check_output("link_angles", link_angles.len(), batch * n)?;
+    check_output("status", status.len(), batch)?;
+    if policy == Unreachable::Raise {
+        refuse_unreachable(chain, "targets", targets.data, |row| vec![row])?;
+    }
+    let job = Independent {
+        chain,
+        seeds,
+        paths: Broadcast {
+            data: targets.data,
+            width: 2,
+            shared: false,
+        },
+        points: 1,
+        clamp: policy == Unreachable::Clamp,
+    };
+    let out = (
+        Rows::new(link_angles, n),
+        Rows::new(status, 1),
+        None::<Rows<f64>>,
+    );
+    engine::run(run, out, n + 1, &job)
+}
+
+/// `(B, M)`: the paths and points of a plan, given `q0` `(n,)` or `(B, n)` and paths `(M, 2)`
+/// or `(B, M, 2)`; fails as [`plan_batch_into`] would on their shapes and values.
+pub fn plan_shape(chain: &Chain, q0: ArrayRef<'_>, paths: ArrayRef<'_>) -> Result<(usize, usize)> {
+    plan_inputs(chain.n(), q0, paths).map(|layout| (layout.batch, layout.points))
+}
+
+/// Output buffers of [`plan_batch_into`], row major: `(B, M, n)`, `(B, M)` and `(B, M)`.
+#[derive(Debug)]
+pub struct PlanOut<'a> {
+    /// Link angles.
+    pub link_angles: &'a mut [f64],
+    /// Manipulability with respect to the link angles.
+    pub manipulability: &'a mut [f64],
+    /// Status codes.
+    pub status: &'a mut [u8],
+}
+
+/// Plans paths `(M, 2)` or `(B, M, 2)` from initial link angles `q0` `(n,)` or `(B, n)`, seeding
+/// every point as `seeding` says. One path and one `q0` plan `B = 1`.
+pub fn plan_batch_into(
+    chain: &Chain,
+    q0: ArrayRef<'_>,
+    paths: ArrayRef<'_>,
+    seeding: Seeding,
+    policy: Unreachable,
+    run: &Run<'_>,
+    out: PlanOut<'_>,
+) -> Result<()> {
+    let n = chain.n();
+    let layout = plan_inputs(n, q0, paths)?;
+    let points = layout.points;
+    let rows = layout.batch * points;
+    check_output("link_angles", out.link_angles.len(), rows * n)?;
+    check_output("manipulability", out.manipulability.len(), rows)?;
+    check_output("status", out.status.len(), rows)?;
+    if policy == Unreachable::Raise {
+        let shared = layout.paths.shared;
+        refuse_unreachable(chain, "paths", paths.data, |row| {
+            let (b, m) = (row / points, row % points);
+            if shared {
+                vec![m]
+            } else {
+                vec![b, m]
+            }
+        })?;
+    }
+    if rows == 0 {
+        return Ok(()); // nothing to split (and rows of width 0 do not exist)
+    }
+    let clamp = policy == Unreachable::Clamp;
+    let (q0, paths) = (layout.q0, layout.paths);
+    match seeding {
+        // Every point is independent: parallel over all points of all paths.
+        Seeding::Initial => {
+            let job = Independent {
+                chain,
+                seeds: q0,
+                paths,
+                points,
+                clamp,
+            };
+            let buffers = (
+                Rows::new(out.link_angles, n),
+                Rows::new(out.status, 1),
+                Some(Rows::new(out.manipulability, 1)),
+            );
+            engine::run(run, buffers, n + 1, &job)
+        }
+        // Each path is a chain of dependent solves: parallel over paths.
+        Seeding::Previous => {
+            let job = Previous {
+                chain,
+                q0,
+                paths,
+                points,
+                clamp,
+            };
+            let buffers = (
+                Rows::new(out.link_angles, points * n),
+                Rows::new(out.manipulability, points),
+                Rows::new(out.status, points),
+            );
+            engine::run(run, buffers, points * (n + 1), &job)
+        }
+    }
+}
+
+/// The number of poses in `q` `(..., n)`; fails as the pose functions would on its shape and
+/// values.
+pub fn pose_count(chain: &Chain, q: ArrayRef<'_>) -> Result<usize> {
+    pose_rows(chain.n(), q)
+}
+
+/// Manipulability of each pose of `q` `(..., n)` (link angles), one value per pose.
+pub fn manipulability_into(
+    chain: &Chain,
+    q: ArrayRef<'_>,
+    wrt: Wrt,
+    run: &Run<'_>,
+    out: &mut [f64],
+) -> Result<()> {
+    let rows = pose_rows(chain.n(), q)?;
+    check_output("manipulability", out.len(), rows)?;
+    let job = Poses {
+        chain,
+        q: q.data,
+        output: PoseOutput::Manipulability(wrt),
+    };
+    engine::run(run, Rows::new(out, 1), chain.n() + 1, &job)
+}
+
+/// Joint points of each pose of `q` `(..., n)`: `2 (n + 1)` values per pose, base first.
+pub fn forward_kinematics_into(
+    chain: &Chain,
+    q: ArrayRef<'_>,
+    run: &Run<'_>,
+    out: &mut [f64],
+) -> Result<()> {
+    let n = chain.n();
+    let rows = pose_rows(n, q)?;
+    let width = 2 * (n + 1);
+    check_output("joint_points", out.len(), rows * width)?;
+    let job = Poses {
+        chain,
+        q: q.data,
+        output: PoseOutput::JointPoints,
+    };
+    engine::run(run, Rows::new(out, width), n + 1, &job)
+}
+
+/// Fails unless an output buffer has the `expected` number of entries.
+fn check_output(arg: &'static str, len: usize, expected: usize) -> Result<()> {
+    if len == expected {
+        Ok(())
+    } else {
+        Err(Error::Shape {
+            arg,
+            expected: format!("{expected} entries"),
+            got: format!("{len} entries"),
+        })
+    }
+}
+
+/// Fails on the first unreachable point of the flat `(rows, 2)` array `targets`; `index` turns a
+/// row into the multi-index the user sees (empty for a single target).
+fn refuse_unreachable(
+    chain: &Chain,
+    arg: &'static str,
+    targets: &[f64],
+    index: impl Fn(usize) -> Vec<usize>,
+) -> Result<()> {
+    for (row, xy) in targets.chunks_exact(2).enumerate() {
+        let target = chain.internal(Vec2::new(xy[0], xy[1]));
+        let lanes = P::new(F([target.x]), F([target.y]));
+        if !goal(chain, lanes, P::zero()).reachable.get(0) {
+            let (inner, outer) = chain.workspace();
+            let index = index(row);
+            return Err(Error::Unreachable {
+                arg,
+                index: if index.is_empty() {
+                    String::new()
+                } else {
+                    format_index(&index)
+                },
+                distance: xy[0].hypot(xy[1]),
+                inner,
+                outer,
+            });
+        }
+    }
+    Ok(())
+}

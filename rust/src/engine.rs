@@ -1,0 +1,300 @@
+//! The engine: every batch entry point is one of three jobs over blocks of rows, each driving
+//! the kernel `W` rows at a time at the SIMD width [`dispatch`] picks.
+//!
+//! - [`Independent`] rows: a target and a seed each (`solve_batch`, `plan_batch` "initial").
+//!   Rows that share a seed (one seed for all, or the points of one path) have its joint points
+//!   computed once per block.
+//! - [`Previous`] paths: each point seeded from the previous solution, `W` paths side by side.
+//! - [`Poses`]: forward kinematics and manipulability of given link angles.
+//!
+//! A lane group past the end of a block repeats its last row; the repeats are not written.
+
+use crate::chain::Chain;
+use crate::dispatch::{dispatch, Lanes, SimdPath};
+use crate::error::Result;
+use crate::kernel::{joint_points, manipulability, sweep, Status};
+use crate::lanes::{F, P};
+use crate::layout::Broadcast;
+use crate::parallel::{block_rows, for_each_block, Rows, SplitRows};
+use crate::policy::Wrt;
+
+/// How a call runs: its threads, its SIMD path and how the caller asks it to stop.
+#[derive(Clone, Copy)]
+pub struct Run<'a> {
+    /// `None`: the default pool; `Some(k)`: `k` threads (at most the cores).
+    pub threads: Option<usize>,
+    /// The SIMD path; `None`: [`SimdPath::current`].
+    pub path: Option<SimdPath>,
+    /// Asked between blocks whether to stop (e.g. a Ctrl-C arrived).
+    pub interrupted: &'a (dyn Fn() -> bool + Sync),
+}
+
+impl Default for Run<'_> {
+    fn default() -> Self {
+        Self {
+            threads: None,
+            path: None,
+            interrupted: &|| false,
+        }
+    }
+}
+
+impl std::fmt::Debug for Run<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Run")
+            .field("threads", &self.threads)
+            .field("path", &self.path)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A job's work on one block, generic over the lane width.
+pub(crate) trait Job<O>: Sync {
+    /// Rows `first..` of the batch into `out`, `W` at a time.
+    fn block<const W: usize>(&self, first: usize, out: O);
+}
+
+/// One block of a job, handed to [`dispatch`].
+struct Block<'j, J, O> {
+    job: &'j J,
+    first: usize,
+    out: O,
+}
+
+impl<J: Job<O>, O> Lanes for Block<'_, J, O> {
+    type Output = ();
+    #[inline(always)]
+    fn run<const W: usize>(self) {
+        self.job.block::<W>(self.first, self.out);
+    }
+}
+
+/// Runs `job` over the rows of `out`, `cost` link-solves a row.
+pub(crate) fn run<O: SplitRows, J: Job<O>>(
+    run: &Run<'_>,
+    out: O,
+    cost: usize,
+    job: &J,
+) -> Result<()> {
+    let path = match run.path {
+        Some(path) => path,
+        None => SimdPath::current()?,
+    };
+    for_each_block(
+        run.threads,
+        run.interrupted,
+        out,
+        block_rows(cost),
+        |first, out| {
+            dispatch(path, Block { job, first, out });
+        },
+    )
+}
+
+/// The rows lane `i` of a group starting at `start` reads: past `end`, the last row again.
+#[inline(always)]
+fn lane_rows<const W: usize>(start: usize, end: usize) -> [usize; W] {
+    std::array::from_fn(|i| (start + i).min(end - 1))
+}
+
+/// Joint points of the seeds `rows` of `seeds` (link angles), into `old`.
+#[inline(always)]
+fn seed_points<const W: usize>(
+    chain: &Chain,
+    seeds: &Broadcast<'_>,
+    rows: [usize; W],
+    old: &mut [P<W>],
+) {
+    joint_points(
+        chain,
+        |link| F::from_fn(|i| seeds.row(rows[i])[link]),
+        |k, p| old[k] = p,
+    );
+}
+
+/// The targets of `rows`, `(x, y)` at `2 point` in row `b` of `paths`, in internal units.
+#[inline(always)]
+fn targets<const W: usize>(
+    chain: &Chain,
+    paths: &Broadcast<'_>,
+    rows: [(usize, usize); W],
+) -> P<W> {
+    let at = |i: usize, axis: usize| {
+        let (b, point) = rows[i];
+        paths.row(b)[2 * point + axis] / chain.scale()
+    };
+    P::new(F::from_fn(|i| at(i, 0)), F::from_fn(|i| at(i, 1)))
+}
+
+/// The outputs of independent rows: link angles `(rows, n)`, statuses and, for plans,
+/// manipulability.
+pub(crate) type RowsOut<'a> = (Rows<'a, f64>, Rows<'a, u8>, Option<Rows<'a, f64>>);
+
+/// Independent rows: row `r` solves point `r % points` of path `r / points` from seed
+/// `r / points` (`points = 1` for a batch of targets).
+pub(crate) struct Independent<'a> {
+    pub chain: &'a Chain,
+    pub seeds: Broadcast<'a>,
+    pub paths: Broadcast<'a>,
+    pub points: usize,
+    pub clamp: bool,
+}
+
+impl Job<RowsOut<'_>> for Independent<'_> {
+    #[inline(always)]
+    fn block<const W: usize>(&self, first: usize, (q, status, mut m): RowsOut<'_>) {
+        let (chain, n) = (self.chain, self.chain.n());
+        let rows = status.data.len();
+        let mut old = vec![P::<W>::zero(); n + 1];
+        let mut new = vec![P::<W>::zero(); if m.is_some() { n + 1 } else { 0 }];
+        let mut loaded: Option<[usize; W]> = None;
+        for start in (0..rows).step_by(W) {
+            let valid = W.min(rows - start);
+            let lanes = lane_rows::<W>(first + start, first + rows);
+            let seeds = lanes.map(|r| self.seeds.key(r / self.points));
+            if loaded != Some(seeds) {
+                seed_points(chain, &self.seeds, seeds, &mut old);
+                loaded = Some(seeds);
+            }
+            let target = targets(
+                chain,
+                &self.paths,
+                lanes.map(|r| (r / self.points, r % self.points)),
+            );
+            let out = &mut q.data[start * n..(start + valid) * n];
+            let keep = m.is_some();
+            let (end, codes) = sweep(chain, &old, target, self.clamp, |k, p, angle| {
+                for i in 0..valid {
+                    out[i * n + k] = angle.0[i];
+                }
+                if keep {
+                    new[k] = p;
+                }
+            });
+            let measured = m.as_ref().map(|_| {
+                new[n] = end;
+                manipulability(&new, Wrt::Link) * area(chain)
+            });
+            for (i, code) in codes.into_iter().enumerate().take(valid) {
+                status.data[start + i] = code as u8;
+                let unreachable = code == Status::Unreachable;
+                if unreachable {
+                    out[i * n..(i + 1) * n].fill(f64::NAN);
+                }
+                if let (Some(m), Some(value)) = (m.as_mut(), measured) {
+                    m.data[start + i] = if unreachable { f64::NAN } else { value.0[i] };
+                }
+            }
+        }
+    }
+}
+
+/// The outputs of planned paths, a row per path: link angles `(M n)`, manipulability `(M)`,
+/// statuses `(M)`.
+pub(crate) type PathsOut<'a> = (Rows<'a, f64>, Rows<'a, f64>, Rows<'a, u8>);
+
+/// Paths seeded point by point from the previous solution (an unreachable point is skipped:
+/// the next one is seeded from the last one solved), `W` paths side by side.
+pub(crate) struct Previous<'a> {
+    pub chain: &'a Chain,
+    pub q0: Broadcast<'a>,
+    pub paths: Broadcast<'a>,
+    pub points: usize,
+    pub clamp: bool,
+}
+
+impl Job<PathsOut<'_>> for Previous<'_> {
+    #[inline(always)]
+    fn block<const W: usize>(&self, first: usize, (q, m, status): PathsOut<'_>) {
+        let (chain, n, points) = (self.chain, self.chain.n(), self.points);
+        let paths = status.data.len() / points.max(1);
+        let mut old = vec![P::<W>::zero(); n + 1];
+        let mut new = vec![P::<W>::zero(); n + 1];
+        for start in (0..paths).step_by(W) {
+            let valid = W.min(paths - start);
+            let lanes = lane_rows::<W>(first + start, first + paths);
+            seed_points(chain, &self.q0, lanes, &mut old);
+            for point in 0..points {
+                let target = targets(chain, &self.paths, lanes.map(|b| (b, point)));
+                let row = |i: usize| (start + i) * points + point;
+                let (end, codes) = sweep(chain, &old, target, self.clamp, |k, p, angle| {
+                    for i in 0..valid {
+                        q.data[row(i) * n + k] = angle.0[i];
+                    }
+                    new[k] = p;
+                });
+                new[n] = end;
+                let measured = manipulability(&new, Wrt::Link) * area(chain);
+                for (i, code) in codes.iter().enumerate().take(valid) {
+                    status.data[row(i)] = *code as u8;
+                    let unreachable = *code == Status::Unreachable;
+                    m.data[row(i)] = if unreachable { f64::NAN } else { measured.0[i] };
+                    if unreachable {
+                        q.data[row(i) * n..(row(i) + 1) * n].fill(f64::NAN);
+                    }
+                }
+                let solved = crate::lanes::M::from_fn(|i| codes[i] != Status::Unreachable);
+                for (seed, placed) in old.iter_mut().zip(&new) {
+                    *seed = seed.replace(solved, *placed);
+                }
+            }
+        }
+    }
+}
+
+/// What is computed of given poses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PoseOutput {
+    /// Joint points, `2 (n + 1)` per pose.
+    JointPoints,
+    /// Manipulability, one per pose.
+    Manipulability(Wrt),
+}
+
+/// Forward kinematics or manipulability of the poses `q` (link angles, `n` per row).
+pub(crate) struct Poses<'a> {
+    pub chain: &'a Chain,
+    pub q: &'a [f64],
+    pub output: PoseOutput,
+}
+
+impl Job<Rows<'_, f64>> for Poses<'_> {
+    #[inline(always)]
+    fn block<const W: usize>(&self, first: usize, out: Rows<'_, f64>) {
+        let (chain, n) = (self.chain, self.chain.n());
+        let width = out.width;
+        let rows = out.data.len() / width;
+        let mut points = vec![P::<W>::zero(); n + 1];
+        for start in (0..rows).step_by(W) {
+            let valid = W.min(rows - start);
+            let lanes = lane_rows::<W>(first + start, first + rows);
+            joint_points(
+                chain,
+                |link| F::from_fn(|i| self.q[lanes[i] * n + link]),
+                |k, p| points[k] = p,
+            );
+            let out = &mut out.data[start * width..(start + valid) * width];
+            match self.output {
+                PoseOutput::Manipulability(wrt) => {
+                    let m = manipulability(&points, wrt) * area(chain);
+                    out.copy_from_slice(&m.0[..valid]);
+                }
+                PoseOutput::JointPoints => {
+                    let scale = chain.scale();
+                    for (k, p) in points.iter().enumerate() {
+                        for i in 0..valid {
+                            out[i * width + 2 * k] = p.x.0[i] * scale;
+                            out[i * width + 2 * k + 1] = p.y.0[i] * scale;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Manipulability is an area (length squared): internal units back to the user's.
+#[inline(always)]
+pub(crate) fn area(chain: &Chain) -> f64 {
+    chain.scale() * chain.scale()
+}

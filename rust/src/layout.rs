@@ -1,0 +1,224 @@
+//! The layout of the inputs: borrowed row-major arrays, which of them are shared by all rows,
+//! how many rows there are, and the checks (shape, finiteness) that name the argument and the
+//! first bad index. Every input is checked here once, before any work.
+
+use crate::error::{format_index, Error, Result};
+
+/// A borrowed row-major float64 array: its entries and its shape.
+#[derive(Debug, Clone, Copy)]
+pub struct ArrayRef<'a> {
+    /// The entries, row-major.
+    pub data: &'a [f64],
+    /// The shape; its product is `data.len()`.
+    pub shape: &'a [usize],
+}
+
+impl<'a> ArrayRef<'a> {
+    /// Pairs `data` with `shape`.
+    pub fn new(data: &'a [f64], shape: &'a [usize]) -> Self {
+        debug_assert_eq!(shape.iter().product::<usize>(), data.len());
+        Self { data, shape }
+    }
+
+    /// Fails on the first NaN or infinity, naming `arg` and the entry's multi-index.
+    pub(crate) fn check_finite(&self, arg: &'static str) -> Result<()> {
+        match self.data.iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(flat) => Err(Error::NonFinite {
+                arg,
+                index: format_index(&unravel(flat, self.shape)),
+                value: self.data[flat],
+            }),
+        }
+    }
+
+    /// The array as one shared row (shape `row`) or one row per batch row (shape `(B, *row)`),
+    /// checked finite; `None` rows means shared.
+    fn broadcast(
+        &self,
+        arg: &'static str,
+        row: &[usize],
+        expected: &str,
+    ) -> Result<(Broadcast<'a>, Option<usize>)> {
+        let width = row.iter().product();
+        let rows = if self.shape == row {
+            None
+        } else if self.shape.len() == row.len() + 1 && &self.shape[1..] == row {
+            Some(self.shape[0])
+        } else {
+            return Err(shape_error(arg, expected, self.shape));
+        };
+        let data = self.data;
+        let shared = rows.is_none();
+        Ok((
+            Broadcast {
+                data,
+                width,
+                shared,
+            },
+            rows,
+        ))
+    }
+}
+
+/// A row-major input whose rows are either all the same (`shared`, one row stored) or one per
+/// batch row.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Broadcast<'a> {
+    /// The stored rows, flat.
+    pub data: &'a [f64],
+    /// Entries per row.
+    pub width: usize,
+    /// One row for every batch row.
+    pub shared: bool,
+}
+
+impl<'a> Broadcast<'a> {
+    /// Row `b` of the batch.
+    #[inline(always)]
+    pub fn row(&self, b: usize) -> &'a [f64] {
+        let start = if self.shared { 0 } else { b * self.width };
+        &self.data[start..start + self.width]
+    }
+
+    /// Which stored row batch row `b` reads: rows with the same key share their data.
+    #[inline(always)]
+    pub fn key(&self, b: usize) -> usize {
+        if self.shared {
+            0
+        } else {
+            b
+        }
+    }
+}
+
+/// Seeds `(n,)` or `(B, n)` for targets `(B, 2)`, checked: the seeds as a broadcast, and `B`.
+pub(crate) fn solve_inputs<'a>(
+    n: usize,
+    seeds: ArrayRef<'a>,
+    targets: ArrayRef<'_>,
+) -> Result<(Broadcast<'a>, usize)> {
+    let batch = match targets.shape {
+        [rows, 2] => *rows,
+        _ => return Err(shape_error("targets", "(B, 2)", targets.shape)),
+    };
+    let (broadcast, rows) = seeds.broadcast("seeds", &[n], &format!("({n},) or (B, {n})"))?;
+    if let Some(rows) = rows.filter(|&rows| rows != batch) {
+        let expected = format!(
+            "({n},) or ({batch}, {n}) to match targets {}",
+            format_shape(targets.shape)
+        );
+        return Err(shape_error("seeds", &expected, &[rows, n]));
+    }
+    seeds.check_finite("seeds")?;
+    targets.check_finite("targets")?;
+    Ok((broadcast, batch))
+}
+
+/// The batch layout of a plan.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PlanInputs<'a> {
+    /// Initial link angles, one row of `n`.
+    pub q0: Broadcast<'a>,
+    /// Paths, one row of `2 M`.
+    pub paths: Broadcast<'a>,
+    /// `B`: the number of paths planned.
+    pub batch: usize,
+    /// `M`: the number of points on each path.
+    pub points: usize,
+}
+
+/// `q0` `(n,)` or `(B, n)` and `paths` `(M, 2)` or `(B, M, 2)`, checked; one of each plans
+/// `B = 1`.
+pub(crate) fn plan_inputs<'a>(
+    n: usize,
+    q0: ArrayRef<'a>,
+    paths: ArrayRef<'a>,
+) -> Result<PlanInputs<'a>> {
+    let points = match paths.shape {
+        [m, 2] | [_, m, 2] => *m,
+        _ => return Err(shape_error("paths", "(M, 2) or (B, M, 2)", paths.shape)),
+    };
+    let (path_rows, paths_batch) = paths.broadcast("paths", &[points, 2], "(M, 2) or (B, M, 2)")?;
+    let (q0_rows, q0_batch) = q0.broadcast("q0", &[n], &format!("({n},) or (B, {n})"))?;
+    let batch = match (q0_batch, paths_batch) {
+        (Some(a), Some(b)) if a != b => {
+            let expected = format!(
+                "({n},) or ({b}, {n}) to match paths {}",
+                format_shape(paths.shape)
+            );
+            return Err(shape_error("q0", &expected, q0.shape));
+        }
+        (Some(rows), _) | (None, Some(rows)) => rows,
+        (None, None) => 1,
+    };
+    q0.check_finite("q0")?;
+    paths.check_finite("paths")?;
+    Ok(PlanInputs {
+        q0: q0_rows,
+        paths: path_rows,
+        batch,
+        points,
+    })
+}
+
+/// The number of poses in `q` of shape `(..., n)`, checked finite.
+pub(crate) fn pose_rows(n: usize, q: ArrayRef<'_>) -> Result<usize> {
+    match q.shape.split_last() {
+        Some((&last, leading)) if last == n => {
+            q.check_finite("q")?;
+            Ok(leading.iter().product())
+        }
+        _ => Err(shape_error("q", &format!("(..., {n})"), q.shape)),
+    }
+}
+
+/// A single seed `(n,)` and target `(2,)`, checked.
+pub(crate) fn single_inputs(n: usize, seed: ArrayRef<'_>, target: ArrayRef<'_>) -> Result<()> {
+    if seed.shape != [n] {
+        return Err(shape_error("seed", &format!("({n},)"), seed.shape));
+    }
+    if target.shape != [2] {
+        return Err(shape_error("target", "(2,)", target.shape));
+    }
+    seed.check_finite("seed")?;
+    target.check_finite("target")
+}
+
+/// Checks that `lengths` is one-dimensional.
+pub fn check_lengths_shape(shape: &[usize]) -> Result<()> {
+    match shape {
+        [_] => Ok(()),
+        _ => Err(shape_error("lengths", "(n,)", shape)),
+    }
+}
+
+/// Formats a shape as `(3, 4)`.
+pub(crate) fn format_shape(shape: &[usize]) -> String {
+    match shape {
+        [one] => format!("({one},)"),
+        _ => {
+            let parts: Vec<String> = shape.iter().map(ToString::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
+
+/// A shape error for `arg`.
+pub(crate) fn shape_error(arg: &'static str, expected: &str, shape: &[usize]) -> Error {
+    Error::Shape {
+        arg,
+        expected: expected.to_string(),
+        got: format_shape(shape),
+    }
+}
+
+/// The multi-index of flat position `flat` in a row-major array of shape `shape`.
+fn unravel(mut flat: usize, shape: &[usize]) -> Vec<usize> {
+    let mut index = vec![0; shape.len()];
+    for (slot, &extent) in index.iter_mut().zip(shape).rev() {
+        *slot = flat % extent.max(1);
+        flat /= extent.max(1);
+    }
+    index
+}

@@ -1,0 +1,100 @@
+//! The options of a call, parsed from their names: what to do with unreachable targets, how a
+//! path is seeded, which angles manipulability differentiates by, and how many threads to use.
+
+use crate::error::{Error, Result};
+
+/// What to do with a target outside the workspace.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unreachable {
+    /// Refuse the whole call, naming the first unreachable target.
+    Raise,
+    /// A row of NaN and status 2.
+    Nan,
+    /// Solve for the nearest workspace point, status 1.
+    Clamp,
+}
+
+/// Which configuration each path point is solved from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Seeding {
+    /// Every point from the initial configuration (the paper's proposal).
+    Initial,
+    /// Each point from the previous point's solution (the Sheng et al. 2006 baseline).
+    Previous,
+}
+
+/// Which angles the Jacobian differentiates by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wrt {
+    /// Link angles `q` (the paper's): column `i` is `l_i (-sin q_i, cos q_i)`.
+    Link,
+    /// Joint angles `theta`: column `k` is the sum of the link columns `k..n`.
+    Joint,
+}
+
+/// Parses `name` as one of `choices`, or fails naming the option `arg`.
+fn parse<T: Copy>(
+    arg: &'static str,
+    allowed: &'static str,
+    choices: &[(&str, T)],
+    name: &str,
+) -> Result<T> {
+    choices
+        .iter()
+        .find(|(choice, _)| *choice == name)
+        .map(|&(_, value)| value)
+        .ok_or_else(|| Error::BadOption {
+            arg,
+            allowed,
+            got: format!("{name:?}"),
+        })
+}
+
+impl Unreachable {
+    /// Parses `"raise"`, `"nan"` or `"clamp"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        let choices = [
+            ("raise", Self::Raise),
+            ("nan", Self::Nan),
+            ("clamp", Self::Clamp),
+        ];
+        parse("unreachable", "'raise', 'nan' or 'clamp'", &choices, name)
+    }
+}
+
+impl Seeding {
+    /// Parses `"initial"` or `"previous"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        let choices = [("initial", Self::Initial), ("previous", Self::Previous)];
+        parse("seeding", "'initial' or 'previous'", &choices, name)
+    }
+}
+
+impl Wrt {
+    /// Parses `"link"` or `"joint"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        parse(
+            "wrt",
+            "'link' or 'joint'",
+            &[("link", Self::Link), ("joint", Self::Joint)],
+            name,
+        )
+    }
+}
+
+/// The most worker threads a call may ask for; the engine serves a count above the machine's
+/// cores with the cores it has, so asking for more builds nothing more.
+pub const MAX_THREADS: i64 = 1024;
+
+/// A thread count as given: `None` for the default pool, otherwise `1..=MAX_THREADS`.
+pub fn threads(threads: Option<i64>) -> Result<Option<usize>> {
+    match threads {
+        None => Ok(None),
+        Some(k @ 1..=MAX_THREADS) => Ok(Some(k as usize)),
+        Some(k) => Err(Error::BadOption {
+            arg: "threads",
+            allowed: "None or an integer in 1..1024",
+            got: k.to_string(),
+        }),
+    }
+}

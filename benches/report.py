@@ -68,6 +68,12 @@ def machine() -> str:
             versions.append(f"{name} {__import__(name).__version__}")
         except ImportError:
             versions.append(f"{name} missing")
+    try:
+        import planarik
+
+        versions.append(f"SIMD path {planarik.simd_path()} (of {', '.join(planarik.simd_paths())})")
+    except ImportError:
+        pass
     load = ""
     if hasattr(os, "getloadavg"):
         load = ", load average " + " ".join(f"{v:.2f}" for v in os.getloadavg())
@@ -135,14 +141,21 @@ def _ns(row: dict) -> float:
 
 def _cost_pairs(rows: dict) -> list[tuple[str, tuple[dict, dict] | None]]:
     """1-thread solve rows to compare: n=5 against the largest n (at the largest B both have),
-    and at n=5 the smallest B against the largest."""
+    n=5 at its largest B against the huge arm (n=1e5), and at n=5 the smallest B against the
+    largest."""
     grid = {(r["n"], r["B"]): r for r in _find(rows, "solve")}
     n_max = max((n for n, _ in grid), default=5)
     common = [b for n, b in grid if n == n_max and (5, b) in grid]
     batches = sorted(b for n, b in grid if n == 5)
     by_n = (grid[5, max(common)], grid[n_max, max(common)]) if common and n_max != 5 else None
     by_b = (grid[5, batches[0]], grid[5, batches[-1]]) if len(batches) > 1 else None
-    return [(f"n=5 vs n={n_max}", by_n), ("B=min vs B=max at n=5", by_b)]
+    huge = _find(rows, "huge")
+    by_huge = (grid[5, batches[-1]], huge[0]) if huge and batches else None
+    return [
+        (f"n=5 vs n={n_max}", by_n),
+        ("n=5 vs n=1e5", by_huge),
+        ("B=min vs B=max at n=5", by_b),
+    ]
 
 
 def _goal(name: str, value, ok, detail) -> tuple[str, bool | None, str]:
@@ -160,18 +173,18 @@ def goals(rows: dict) -> list[tuple[str, bool | None, str]]:
     for thr in (1, 2):
         row = rows.get((big["case"], "planarik", thr)) if big else None
         r = ratio(rows, row, "numba", thr) if row else None
-        name = f"solve_batch n=5 per-row >= 1.25x numba, {thr} thread(s)"
-        out.append(_goal(name, r, lambda v: v >= 1.25, lambda v: f"{v:.2f}x ({big['case']})"))
+        name = f"solve_batch n=5 per-row >= 3x numba (stretch 4x), {thr} thread(s)"
+        out.append(_goal(name, r, lambda v: v >= 3.0, lambda v: f"{v:.2f}x ({big['case']})"))
     for kind, what in (("shared", "one seed"), ("plan", "plan_batch initial")):
         for thr in (1, 2):
             found = _find(rows, kind, threads=thr)
             r = ratio(rows, found[0], "numba", thr) if found else None
-            name = f"shared work ({what}) >= 2x numba per-row, {thr} thread(s)"
-            out.append(_goal(name, r, lambda v: v >= 2.0, lambda v: f"{v:.2f}x"))
-    twos = [r for k in ("solve", "shared", "plan") for r in _find(rows, k, threads=2)]
-    ups = [(speedup(rows, r), r["case"]) for r in twos if r["points"] >= 10**5]
+            name = f"shared work ({what}) >= 4x numba per-row, {thr} thread(s)"
+            out.append(_goal(name, r, lambda v: v >= 4.0, lambda v: f"{v:.2f}x"))
+    twos = [r for k in ("solve", "shared", "plan", "huge") for r in _find(rows, k, threads=2)]
+    ups = [(speedup(rows, r), r["case"]) for r in twos if r["points"] * r["n"] >= 5 * 10**5]
     worst = min((u for u in ups if u[0] is not None), default=None)
-    name = "2 threads >= 1.8x 1 thread for B >= 1e5"
+    name = "2 threads >= 1.8x 1 thread for B n >= 5e5"
     out.append(_goal(name, worst, lambda v: v[0] >= 1.8, lambda v: f"worst {v[0]:.2f}x ({v[1]})"))
     for label, pair in _cost_pairs(rows):
         spread = max(map(_ns, pair)) / min(map(_ns, pair)) if pair else None
@@ -180,8 +193,8 @@ def goals(rows: dict) -> list[tuple[str, bool | None, str]]:
         out.append(_goal(name, spread, lambda v: v <= 1.5, lambda v, t=text: f"{t}, {v:.2f}x"))
     arm = _find(rows, "single", impl="planarik-arm")
     us = arm[0]["time"] * 1e6 if arm else None
-    name = "PlanarArm.solve < 5 us per call"
-    out.append(_goal(name, us, lambda v: v < 5.0, lambda v: f"{v:.2f} us"))
+    name = "PlanarArm.solve no slower than 1.7 us per call"
+    out.append(_goal(name, us, lambda v: v <= 1.7, lambda v: f"{v:.2f} us"))
     return out
 
 

@@ -101,3 +101,63 @@ def test_shared_seed(benchmark, request, impl, threads):
     q, status = measure(benchmark, run, n * batch)
     assert q.shape == (batch, n)
     assert (status == 0).all()
+
+
+PATH_CASE = (5, 10**6 if FULL else 10**4)
+#: A huge arm: cost per link must stay flat up to n = 1e5 (scratch streams through cache).
+HUGE = (10**5, 100 if FULL else 4)
+
+
+def _simd_paths():
+    try:
+        import planarik
+    except ImportError:  # the core is not built: the pk fixture skips
+        return ["portable"]
+    return list(planarik.simd_paths())
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+@pytest.mark.parametrize("path", _simd_paths())
+def test_each_simd_path(benchmark, request, path, threads):
+    """The same solve on each SIMD path this CPU has (the default is the widest)."""
+    pk = request.getfixturevalue("pk")
+    n, batch = PATH_CASE
+    lengths, seeds, targets = solve_case(n, batch)
+    run = _solver(request, "planarik", threads, lengths, seeds, targets)
+    tag(
+        benchmark,
+        f"path n={n} B={label(batch)}",
+        f"planarik-{path}",
+        threads,
+        kind="path",
+        n=n,
+        B=batch,
+        points=batch,
+        seeding="per-row",
+    )
+    pk._core.set_simd_path(path)
+    try:
+        q, status = measure(benchmark, run, n * batch)
+    finally:
+        pk._core.set_simd_path(None)
+    assert q.shape == (batch, n) and (status == 0).all()
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_huge_arm(benchmark, request, threads):
+    n, batch = HUGE
+    lengths, seeds, targets = solve_case(n, batch)
+    run = _solver(request, "planarik", threads, lengths, seeds, targets)
+    tag(
+        benchmark,
+        f"solve n=1e5 B={label(batch)}",
+        "planarik",
+        threads,
+        kind="huge",
+        n=n,
+        B=batch,
+        points=batch,
+        seeding="per-row",
+    )
+    q, status = measure(benchmark, run, n * batch)
+    assert q.shape == (batch, n) and (status == 0).all()

@@ -5,7 +5,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
-__all__ = ["Arm", "__version__", "simd_path", "simd_paths"]
+__all__ = ["Arm", "__version__", "set_simd_path", "simd_path", "simd_paths"]
 
 class Arm:
     """A planar arm: its link lengths, validated once."""
@@ -53,3 +53,4 @@ class Arm:
 
 def simd_path() -> str: ...
 def simd_paths() -> tuple[str, ...]: ...
+def set_simd_path(name: str | None) -> None: ...

@@ -4,24 +4,15 @@
 //! so results need no copy).
 
 use crate::chain::{Chain, Vec2};
+pub use crate::engine::Single;
 use crate::engine::{self, Independent, PoseOutput, Poses, Previous, Run};
 use crate::error::{format_index, Error, Result};
-use crate::kernel::{goal, sweep, Status};
+use crate::kernel::goal;
+use crate::kernel::Wrt;
 use crate::lanes::{F, P};
 use crate::layout::{plan_inputs, pose_rows, single_inputs, solve_inputs, ArrayRef, Broadcast};
 use crate::parallel::Rows;
-use crate::policy::{Seeding, Unreachable, Wrt};
-
-/// The solution of one target.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Single {
-    /// Link angles `(n,)`, radians; NaN if unreachable.
-    pub link_angles: Vec<f64>,
-    /// Joint points `(n + 1, 2)` flat, base first; NaN if unreachable.
-    pub joint_points: Vec<f64>,
-    /// The status.
-    pub status: Status,
-}
+use crate::policy::{Seeding, Unreachable};
 
 /// Solves `target` `(2,)` from link angles `seed` `(n,)`: the kernel one row wide, the same
 /// operations as a row of [`solve_batch_into`], without the batch machinery.
@@ -47,35 +38,34 @@ pub fn solve_one(
     if policy == Unreachable::Raise {
         refuse_unreachable(chain, "target", target.data, |_| Vec::new())?;
     }
-    let mut old = vec![P::<1>::zero(); n + 1];
-    crate::kernel::joint_points(chain, |i| F([seed.data[i]]), |k, p| old[k] = p);
     let internal = chain.internal(user_target);
-    let target = P::new(F([internal.x]), F([internal.y]));
-    let mut q = vec![f64::NAN; n];
-    let mut points = vec![f64::NAN; 2 * (n + 1)];
-    let scale = chain.scale();
-    let (end, [status]) = sweep(
+    Ok(engine::single(
         chain,
-        &old,
-        target,
+        seed.data,
+        internal,
         policy == Unreachable::Clamp,
-        |k, p, angle| {
-            q[k] = angle.0[0];
-            points[2 * k] = p.x.0[0] * scale;
-            points[2 * k + 1] = p.y.0[0] * scale;
+    ))
+}
+
+/// Forward kinematics of one pose: the `n + 1` joint points (internal units) of link angles
+/// `q` (radians, absolute from the x-axis), base first.
+///
+/// ```
+/// let arm = planarik::Chain::new(&[1.0, 2.0]).unwrap();
+/// let p = planarik::joint_points(&arm, &[0.0, std::f64::consts::FRAC_PI_2]);
+/// assert!((p[2] - planarik::Vec2::new(1.0, 2.0)).norm() < 1e-15);
+/// ```
+pub fn joint_points(chain: &Chain, q: &[f64]) -> Vec<Vec2> {
+    assert_eq!(q.len(), chain.n(), "one angle per link");
+    let mut points = vec![Vec2::zeros(); chain.n() + 1];
+    crate::kernel::joint_points::<1>(
+        chain,
+        |i| F([q[i]]),
+        |k, p| {
+            points[k] = Vec2::new(p.x.0[0], p.y.0[0]);
         },
     );
-    points[2 * n] = end.x.0[0] * scale;
-    points[2 * n + 1] = end.y.0[0] * scale;
-    if status == Status::Unreachable {
-        q.fill(f64::NAN);
-        points.fill(f64::NAN);
-    }
-    Ok(Single {
-        link_angles: q,
-        joint_points: points,
-        status,
-    })
+    points
 }
 
 /// The rows of a batch of targets: how many, given seeds `(n,)` or `(B, n)` and targets

@@ -1,7 +1,6 @@
 //! The arm: validated link lengths and the reach annuli of its joints.
 
 use crate::error::{Error, Result};
-use crate::lanes::F;
 use nalgebra::Vector2;
 
 /// A point or vector in the plane.
@@ -129,27 +128,6 @@ impl Chain {
     /// The total reach `R_n`, the scale of every tolerance.
     pub fn reach(&self) -> f64 {
         self.outer[self.n()]
-    }
-
-    /// Forward kinematics of one pose: the `n + 1` joint points (internal units) of link angles
-    /// `q` (radians, absolute from the x-axis), base first.
-    ///
-    /// ```
-    /// let arm = planarik::Chain::new(&[1.0, 2.0]).unwrap();
-    /// let p = arm.joint_points(&[0.0, std::f64::consts::FRAC_PI_2]);
-    /// assert!((p[2] - planarik::Vec2::new(1.0, 2.0)).norm() < 1e-15);
-    /// ```
-    pub fn joint_points(&self, q: &[f64]) -> Vec<Vec2> {
-        assert_eq!(q.len(), self.n(), "one angle per link");
-        let mut points = vec![Vec2::zeros(); self.n() + 1];
-        crate::kernel::joint_points::<1>(
-            self,
-            |i| F([q[i]]),
-            |k, p| {
-                points[k] = Vec2::new(p.x.0[0], p.y.0[0]);
-            },
-        );
-        points
     }
 }
 

@@ -4,7 +4,7 @@
 //! operations, so every path gives the same bits.
 
 use crate::error::{Error, Result};
-use std::sync::OnceLock;
+use std::sync::{OnceLock, RwLock};
 
 /// A SIMD path of the kernel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -64,17 +64,30 @@ impl SimdPath {
             .unwrap_or(SimdPath::Portable)
     }
 
-    /// The path every call uses: `PLANARIK_SIMD` if set (read once), else the widest.
+    /// The path every call uses: the one [`SimdPath::set`] chose, else `PLANARIK_SIMD` if set
+    /// (read once), else the widest.
     pub fn current() -> Result<Self> {
-        static CHOSEN: OnceLock<Result<SimdPath>> = OnceLock::new();
-        CHOSEN
+        static FROM_ENVIRONMENT: OnceLock<Result<SimdPath>> = OnceLock::new();
+        if let Some(path) = *CHOSEN.read().unwrap_or_else(|e| e.into_inner()) {
+            return Ok(path);
+        }
+        FROM_ENVIRONMENT
             .get_or_init(|| match std::env::var("PLANARIK_SIMD") {
                 Ok(name) if !name.is_empty() => SimdPath::parse(&name),
                 _ => Ok(SimdPath::best()),
             })
             .clone()
     }
+
+    /// Makes every later call use `path` (`None`: back to the environment's or the widest), for
+    /// benchmarks and tests that compare the paths in one process.
+    pub fn set(path: Option<SimdPath>) {
+        *CHOSEN.write().unwrap_or_else(|e| e.into_inner()) = path;
+    }
 }
+
+/// The path [`SimdPath::set`] chose.
+static CHOSEN: RwLock<Option<SimdPath>> = RwLock::new(None);
 
 /// Work generic over the lane width `W`, run by [`dispatch`] at the width of a path.
 pub(crate) trait Lanes {

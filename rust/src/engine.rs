@@ -1,5 +1,6 @@
-//! The engine: every batch entry point is one of three jobs over blocks of rows, each driving
-//! the kernel `W` rows at a time at the SIMD width [`dispatch`] picks.
+//! The engine: every entry point drives the kernel through it. One target is the kernel one row
+//! wide ([`single`]); every batch is one of three jobs over blocks of rows, each driving the
+//! kernel `W` rows at a time at the SIMD width [`dispatch`] picks.
 //!
 //! - [`Independent`] rows: a target and a seed each (`solve_batch`, `plan_batch` "initial").
 //!   Rows that share a seed (one seed for all, or the points of one path) have its joint points
@@ -12,11 +13,10 @@
 use crate::chain::Chain;
 use crate::dispatch::{dispatch, Lanes, SimdPath};
 use crate::error::Result;
-use crate::kernel::{joint_points, manipulability, sweep, Status};
+use crate::kernel::{joint_points, manipulability, sweep, Status, Wrt};
 use crate::lanes::{F, P};
 use crate::layout::Broadcast;
 use crate::parallel::{block_rows, for_each_block, Rows, SplitRows};
-use crate::policy::Wrt;
 
 /// How a call runs: its threads, its SIMD path and how the caller asks it to stop.
 #[derive(Clone, Copy)]
@@ -45,6 +45,45 @@ impl std::fmt::Debug for Run<'_> {
             .field("threads", &self.threads)
             .field("path", &self.path)
             .finish_non_exhaustive()
+    }
+}
+
+/// The solution of one target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Single {
+    /// Link angles `(n,)`, radians; NaN if unreachable.
+    pub link_angles: Vec<f64>,
+    /// Joint points `(n + 1, 2)` flat, base first; NaN if unreachable.
+    pub joint_points: Vec<f64>,
+    /// The status.
+    pub status: Status,
+}
+
+/// One target (internal units) from the link angles `seed`: the kernel one row wide, the same
+/// operations as a row of a batch on any path, without the batch machinery.
+pub(crate) fn single(chain: &Chain, seed: &[f64], target: crate::Vec2, clamp: bool) -> Single {
+    let n = chain.n();
+    let mut old = vec![P::<1>::zero(); n + 1];
+    joint_points(chain, |i| F([seed[i]]), |k, p| old[k] = p);
+    let target = P::new(F([target.x]), F([target.y]));
+    let mut q = vec![f64::NAN; n];
+    let mut points = vec![f64::NAN; 2 * (n + 1)];
+    let scale = chain.scale();
+    let (end, [status]) = sweep(chain, &old, target, clamp, |k, p, angle| {
+        q[k] = angle.0[0];
+        points[2 * k] = p.x.0[0] * scale;
+        points[2 * k + 1] = p.y.0[0] * scale;
+    });
+    points[2 * n] = end.x.0[0] * scale;
+    points[2 * n + 1] = end.y.0[0] * scale;
+    if status == Status::Unreachable {
+        q.fill(f64::NAN);
+        points.fill(f64::NAN);
+    }
+    Single {
+        link_angles: q,
+        joint_points: points,
+        status,
     }
 }
 

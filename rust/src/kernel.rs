@@ -12,7 +12,6 @@ use crate::chain::Chain;
 use crate::fastmath::{atan2, sin_cos};
 use crate::geometry::{beyond, nearer_intersection, unit_or, x_axis};
 use crate::lanes::{F, M, P};
-use crate::policy::Wrt;
 
 /// A target this close to the workspace (relative to the reach `R_n`) counts as on its boundary:
 /// it is moved onto the boundary and solved, so that an end effector read off a stretched pose
@@ -29,6 +28,15 @@ pub enum Status {
     Clamped = 1,
     /// The target was outside the workspace and nothing was solved.
     Unreachable = 2,
+}
+
+/// Which angles the Jacobian of [`manipulability`] differentiates by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wrt {
+    /// Link angles `q` (the paper's): column `i` is `l_i (-sin q_i, cos q_i)`.
+    Link,
+    /// Joint angles `theta`: column `k` is the sum of the link columns `k..n`.
+    Joint,
 }
 
 /// What the targets of a lane group become.

@@ -25,13 +25,13 @@ mod policy;
 mod python;
 
 pub use api::{
-    forward_kinematics_into, manipulability_into, plan_batch_into, plan_shape, pose_count,
-    solve_batch_into, solve_one, solve_rows, PlanOut, Single,
+    forward_kinematics_into, joint_points, manipulability_into, plan_batch_into, plan_shape,
+    pose_count, solve_batch_into, solve_one, solve_rows, PlanOut, Single,
 };
 pub use chain::{Chain, Vec2};
 pub use dispatch::SimdPath;
 pub use engine::Run;
 pub use error::{Error, Result};
-pub use kernel::{Status, REACH_TOLERANCE};
+pub use kernel::{Status, Wrt, REACH_TOLERANCE};
 pub use layout::{check_lengths_shape, ArrayRef};
-pub use policy::{threads, Seeding, Unreachable, Wrt, MAX_THREADS};
+pub use policy::{threads, Seeding, Unreachable, MAX_THREADS};

@@ -1,7 +1,9 @@
 //! The options of a call, parsed from their names: what to do with unreachable targets, how a
-//! path is seeded, which angles manipulability differentiates by, and how many threads to use.
+//! path is seeded, which angles manipulability differentiates by ([`Wrt`], the kernel's), and
+//! how many threads to use.
 
 use crate::error::{Error, Result};
+use crate::kernel::Wrt;
 
 /// What to do with a target outside the workspace.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,15 +23,6 @@ pub enum Seeding {
     Initial,
     /// Each point from the previous point's solution (the Sheng et al. 2006 baseline).
     Previous,
-}
-
-/// Which angles the Jacobian differentiates by.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Wrt {
-    /// Link angles `q` (the paper's): column `i` is `l_i (-sin q_i, cos q_i)`.
-    Link,
-    /// Joint angles `theta`: column `k` is the sum of the link columns `k..n`.
-    Joint,
 }
 
 /// Parses `name` as one of `choices`, or fails naming the option `arg`.

@@ -6,8 +6,9 @@
 use crate::api::{self, PlanOut};
 use crate::dispatch::SimdPath;
 use crate::engine::Run;
+use crate::kernel::Wrt;
 use crate::layout::{check_lengths_shape, ArrayRef};
-use crate::policy::{self, Seeding, Unreachable, Wrt};
+use crate::policy::{self, Seeding, Unreachable};
 use crate::{Chain, Error};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{
@@ -329,11 +330,20 @@ fn simd_paths(py: Python<'_>) -> PyResult<Bound<'_, PyTuple>> {
     PyTuple::new(py, names)
 }
 
+/// Makes every later call use the SIMD path `name` (None: back to the default); for benchmarks
+/// and tests that compare the paths in one process.
+#[pyfunction]
+#[pyo3(signature = (name))]
+fn set_simd_path(name: Option<&str>) -> PyResult<()> {
+    SimdPath::set(name.map(SimdPath::parse).transpose()?);
+    Ok(())
+}
+
 /// The compiled core of planarik; use the `planarik` package instead.
 #[pymodule]
 mod _core {
     #[pymodule_export]
-    use super::{simd_path, simd_paths, Arm};
+    use super::{set_simd_path, simd_path, simd_paths, Arm};
 
     use pyo3::prelude::*;
 

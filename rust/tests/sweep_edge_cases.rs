@@ -23,7 +23,7 @@ fn paper_arm() -> (Chain, Vec<f64>) {
 #[test]
 fn seed_end_effector_gives_the_seed_back() {
     let (arm, q0) = paper_arm();
-    let old = arm.joint_points(&q0);
+    let old = planarik::joint_points(&arm, &q0);
     let (status, new) = solve(&arm, &q0, old[5], false);
     assert_eq!(status, Status::Solved);
     let mut q = [0.0; 5];
@@ -125,7 +125,7 @@ fn inner_check_solves_what_the_outer_check_alone_misses() {
 #[test]
 fn joint_on_its_moved_neighbour_keeps_the_old_link_direction() {
     let (arm, q0) = paper_arm();
-    let old = arm.joint_points(&q0);
+    let old = planarik::joint_points(&arm, &q0);
     // The target is the old joint 4: the line from new joint 5 to old joint 4 has no direction.
     let (status, new) = solve(&arm, &q0, old[4], false);
     assert_eq!(status, Status::Solved);
@@ -157,7 +157,7 @@ fn reach_special_case_keeps_each_joint_inside_its_annulus() {
     let arm = Chain::new(&[1.0, 1.0, 1.0, 1.0, 1.0]).unwrap();
     let seed = [0.2268, 0.2268, 0.2268, 0.2268, 0.0];
     let target = Vec2::new(4.5, 0.0);
-    let old = arm.joint_points(&seed);
+    let old = planarik::joint_points(&arm, &seed);
     let line_candidate = target + (old[4] - target).normalize();
     assert!(
         line_candidate.norm() > arm.outer(4),

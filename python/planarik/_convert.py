@@ -3,15 +3,22 @@
 Arrays that already are float64 and C-contiguous pass through without a copy; anything else
 numeric is converted once (0-d stays 0-d). Shapes and values are checked by the core, which names
 the argument and the first bad index.
+
+Masked arrays (``numpy.ma``) are refused with :class:`InvalidInputError` naming the argument,
+whatever their mask: converting one would silently use the values under the mask. So are lists
+and tuples holding one (or ``numpy.ma.masked``) at any depth. The caller says what the mask means:
+the unmasked rows ``x[~np.ma.getmaskarray(x).any(axis=-1)]``, or ``x.filled(value)``.
 """
 
 from __future__ import annotations
 
+import itertools
 import numbers
 import operator
 from typing import Any
 
 import numpy as np
+from numpy.ma import MaskedArray
 
 from .errors import InvalidDTypeError, InvalidInputError, ShapeError
 
@@ -21,16 +28,58 @@ MAX_THREADS = 1024
 
 
 def as_float_array(name: str, value: Any) -> np.ndarray:
-    """``value`` as a float64 C-contiguous array, or an error naming ``name``."""
-    if isinstance(value, np.ndarray) and value.dtype == np.float64 and value.flags.c_contiguous:
-        return value
+    """``value`` as a float64 C-contiguous array, or an error naming ``name``.
+
+    Raises InvalidInputError for a masked array (or a list or tuple holding one), InvalidDTypeError
+    for a dtype that is not real numeric (bool, complex, object, str, datetime, ...), ShapeError
+    for ragged nested sequences.
+    """
+    if isinstance(value, np.ndarray):
+        if isinstance(value, MaskedArray):
+            raise _masked(name)
+        if value.dtype == np.float64 and value.flags.c_contiguous:
+            return value
+    elif isinstance(value, (list, tuple)) and _holds_masked(value):
+        raise _masked(name)
     try:
         array = np.asarray(value)
     except (ValueError, TypeError) as error:  # ragged nested lists, for one
         raise ShapeError(f"{name}: cannot be read as a rectangular array ({error})") from None
     if array.dtype.kind not in _NUMERIC_KINDS:
         raise InvalidDTypeError(f"{name}: expected a real numeric array, got dtype {array.dtype}")
+    if array.dtype.itemsize > 8 and array.dtype.kind == "f":  # long double: may overflow
+        with np.errstate(over="ignore"):  # to inf, which the core refuses naming the entry
+            return np.asarray(array, dtype=np.float64, order="C")
     return np.asarray(array, dtype=np.float64, order="C")
+
+
+def _masked(name: str) -> InvalidInputError:
+    return InvalidInputError(
+        f"{name}: a masked array is not accepted (its mask would be ignored); select the "
+        f"unmasked rows, or pass {name}.filled(value) to use a value for the masked entries"
+    )
+
+
+def _holds_masked(value: list | tuple) -> bool:
+    """Whether a masked array or ``np.ma.masked`` is anywhere in nested lists and tuples.
+
+    Level by level, at C speed (``map`` and ``chain``): costs about half of what ``np.asarray``
+    does on the same list, and stops at the first level that is not all lists and tuples.
+    """
+    level: Any = value
+    for _ in range(MAX_DIMS + 1):  # a list that holds itself would go on for ever
+        types = set(map(type, level))
+        if any(issubclass(t, MaskedArray) for t in types):
+            return True
+        if not types or not types <= _SEQUENCES:
+            return False
+        level = list(itertools.chain.from_iterable(level))
+    return False
+
+
+_SEQUENCES = frozenset((list, tuple))
+MAX_DIMS = 64
+"""numpy's limit on dimensions: deeper nesting is refused by the conversion anyway."""
 
 
 def check_shape(name: str, array: np.ndarray, expected: tuple[int, ...]) -> None:

@@ -1,8 +1,10 @@
 """``planarik batch``: solve many targets from files, in chunks, with a progress bar.
 
-Every input is read and checked before any solving, so a bad file costs nothing and leaves
-nothing behind; the output is written to a temporary file beside ``--out`` and moved into place
-only when complete. The file and argument helpers are in :mod:`planarik.commands._common`.
+Every input is read and checked before any solving, and ``--out`` is checked to be a place a
+file can be written, so a bad file or name costs nothing and leaves nothing behind; the output
+is written to a temporary file beside ``--out`` and moved into place only when complete (an
+error or Ctrl-C part-way leaves no partial or temporary file). The file and argument helpers
+are in :mod:`planarik.commands._common`.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import numpy as np
 
 import planarik
 
-from .._files import write_atomically
+from .._files import open_atomically
 from ._common import (
     InputFileError,
     check_finite,
@@ -75,7 +77,8 @@ def _run(args) -> int:
     _check_targets(targets, args.targets)
     seeds = _check_seeds(seeds, args.seeds, arm.n, targets.shape[0])
     result = _solve_in_chunks(arm, seeds, targets, args)
-    write_atomically(out, lambda tmp: np.savez(tmp, **result))
+    with open_atomically(out) as handle:  # exactly the named file, whatever its suffix's case
+        np.savez(handle, **result)
     counts = np.bincount(result["status"], minlength=3)
     print(
         f"solved {counts[0]}, clamped {counts[1]}, unreachable {counts[2]} "

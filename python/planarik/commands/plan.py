@@ -20,7 +20,7 @@ import numpy as np
 import planarik
 
 from .. import paths
-from .._files import write_atomically
+from .._files import open_atomically
 from ..compare import compare
 from ..errors import InvalidInputError, PlanarikError
 from ._common import (
@@ -99,7 +99,8 @@ def _run(args) -> int:
     comparison = compare(arm, q0, path, seedings, args.loops, unreachable=args.unreachable)
     print(comparison.to_markdown())
     if args.out:
-        write_atomically(outputs["out"], lambda tmp: _write_plans(comparison, outputs["out"], tmp))
+        with open_atomically(outputs["out"]) as handle:
+            _write_plans(comparison, outputs["out"], handle)
         _note(f"wrote {args.out}")
     if args.plot:
         _write_figure(comparison, outputs["plot"])
@@ -144,6 +145,9 @@ def _check_outputs(args):
         outputs["plot"] = output_path(args.plot, FIGURE_SUFFIXES, "--plot")
     if args.animate:
         outputs["animate"] = output_path(args.animate, (".gif", ".mp4"), "--animate")
+        seedings = ("initial", "previous") if args.seeding == "both" else (args.seeding,)
+        for target in _animation_files(outputs["animate"], seedings).values():
+            output_path(target, (".gif", ".mp4"), "--animate")  # one file per seeding
         if outputs["animate"].suffix.lower() == ".mp4":
             from matplotlib import animation
 
@@ -173,14 +177,17 @@ def _write_figure(comparison, target):
 # --- --out formats ------------------------------------------------------------------------------
 
 
-def _write_plans(comparison, target, path):
+def _write_plans(comparison, target, handle):
+    """Write the plans to the open binary file ``handle``, in the format of ``target``'s suffix
+    (any case)."""
     suffix = Path(target).suffix.lower()
     if suffix == ".npz":
-        np.savez(path, **_plan_arrays(comparison))
+        np.savez(handle, **_plan_arrays(comparison))
     elif suffix == ".json":
-        Path(path).write_text(json.dumps(_plan_json(comparison), indent=1, allow_nan=False))
+        text = json.dumps(_plan_json(comparison), indent=1, allow_nan=False)
+        handle.write(text.encode("utf-8"))
     else:
-        Path(path).write_text(_plan_csv(comparison))
+        handle.write(_plan_csv(comparison).encode("utf-8"))
 
 
 def _plan_arrays(comparison):

@@ -1,0 +1,175 @@
+"""Ctrl-C in any CLI command: one line ``interrupted`` on stderr, exit status 130, no traceback,
+no partial or temporary file (issue 9, item 3).
+
+Each test runs the command in a child process with one step of its work patched to announce
+itself on stdout and then wait; the test sends SIGINT once the child has announced it is there,
+so the interrupt lands in that step every time (while solving, or half-way through writing an
+output). The timeouts only guard against a hang.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+
+HANG_GUARD = 120  # seconds; a child that is not done by then has hung
+LENGTHS = "4,3.5,3,2.5,2"
+Q0 = np.radians([150, 90, 80, 60, 40])
+
+# The child: SIGINT as in a terminal (a parent may have it ignored), then the patch, then main.
+CHILD = textwrap.dedent(
+    """
+    import signal, sys, time
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    import numpy as np
+    import planarik, planarik.cli
+
+    def announce_and_wait():
+        print("ready", flush=True)
+        time.sleep(600)  # the SIGINT ends this
+
+    def patched(where):
+        if where == "solve":
+            real, calls = planarik.solve_batch, []
+            def solve_batch(*args, **kwargs):
+                calls.append(1)
+                if len(calls) == 2:  # the second chunk: the first one is done
+                    announce_and_wait()
+                return real(*args, **kwargs)
+            planarik.solve_batch = solve_batch
+        elif where == "savez":  # half-way through writing the output
+            real_savez = np.savez
+            def savez(file, *args, **kwargs):
+                file.write(b"PK partial")
+                announce_and_wait()
+            np.savez = savez
+        elif where == "compare":
+            import planarik.commands.plan as plan
+            real_compare = plan.compare
+            def compare(*args, **kwargs):
+                announce_and_wait()
+            plan.compare = compare
+        elif where == "savefig":  # half-way through writing a figure
+            import matplotlib
+            matplotlib.use("Agg")
+            from matplotlib.figure import Figure
+            def savefig(self, fname, **kwargs):
+                with open(fname, "wb") as f:
+                    f.write(b"\\x89PNG partial")
+                announce_and_wait()
+            Figure.savefig = savefig
+        else:
+            raise AssertionError(where)
+
+    patched(sys.argv[1])
+    sys.exit(planarik.cli.main(sys.argv[2:]))
+    """
+)
+
+
+def _interrupt(where, argv, cwd):
+    """Run the command, send SIGINT once it is in ``where``; (exit status, stdout, stderr)."""
+    child = subprocess.Popen(
+        [sys.executable, "-c", CHILD, where, *argv],
+        cwd=cwd,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    try:
+        lines = []
+        while not lines or lines[-1] not in ("ready\n", ""):  # "" at the end of its output
+            lines.append(child.stdout.readline())
+        if lines[-1] != "ready\n":  # it failed before it got there: show why
+            out, err = child.communicate(timeout=HANG_GUARD)
+            raise AssertionError(f"child not ready: {''.join(lines)!r} {out!r} {err!r}")
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=HANG_GUARD)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()
+    return child.returncode, "".join(lines) + out, err
+
+
+def _files(folder):
+    return sorted(p.relative_to(folder).as_posix() for p in Path(folder).rglob("*"))
+
+
+@pytest.fixture
+def batch_inputs(tmp_path):
+    rng = np.random.default_rng(3)
+    np.save(tmp_path / "targets.npy", rng.uniform(-10, 10, size=(30, 2)))
+    np.save(tmp_path / "seeds.npy", Q0 + rng.normal(scale=0.1, size=(30, 5)))
+    (tmp_path / "old.npz").write_bytes(b"an earlier result")
+    return tmp_path
+
+
+def _batch_argv(out):
+    argv = ["batch", "--lengths", LENGTHS, "--seeds", "seeds.npy", "--targets", "targets.npy"]
+    return [*argv, "--out", out, "--chunk", "10"]
+
+
+def _assert_interrupted(status, err):
+    assert status == 130, err
+    assert err == "interrupted\n"
+
+
+def test_ctrl_c_while_batch_solves(batch_inputs):
+    before = _files(batch_inputs)
+    status, _, err = _interrupt("solve", _batch_argv("new.npz"), batch_inputs)
+    _assert_interrupted(status, err)
+    assert _files(batch_inputs) == before
+
+
+@pytest.mark.parametrize("out", ["new.npz", "old.npz", "NEW.NPZ"])
+def test_ctrl_c_while_batch_writes_leaves_no_partial_or_temporary_file(batch_inputs, out):
+    before = _files(batch_inputs)
+    status, _, err = _interrupt("savez", _batch_argv(out), batch_inputs)
+    _assert_interrupted(status, err)
+    assert _files(batch_inputs) == before
+    assert (batch_inputs / "old.npz").read_bytes() == b"an earlier result"
+
+
+PLAN = ["plan", "--lengths", LENGTHS, "--q0-deg", "150,90,80,60,40", "--slope", "-1"]
+PLAN += ["--target-x", "3"]
+
+
+def test_ctrl_c_while_plan_plans(tmp_path):
+    status, out, err = _interrupt("compare", [*PLAN, "--out", "plan.json"], tmp_path)
+    _assert_interrupted(status, err)
+    assert out == "ready\n"  # no table printed
+    assert _files(tmp_path) == []
+
+
+@pytest.mark.parametrize("out", ["plan.npz", "PLAN.NPZ"])
+def test_ctrl_c_while_plan_writes(tmp_path, out):
+    status, _, err = _interrupt("savez", [*PLAN, "--out", out], tmp_path)
+    _assert_interrupted(status, err)
+    assert _files(tmp_path) == []
+
+
+def test_ctrl_c_while_plan_writes_its_figure(tmp_path):
+    pytest.importorskip("matplotlib")
+    status, _, err = _interrupt("savefig", [*PLAN, "--plot", "plan.png"], tmp_path)
+    _assert_interrupted(status, err)
+    assert _files(tmp_path) == []
+
+
+def test_ctrl_c_while_paper_writes_its_figures(tmp_path):
+    pytest.importorskip("matplotlib")
+    status, out, err = _interrupt("savefig", ["paper", "--out", "figs"], tmp_path)
+    _assert_interrupted(status, err)
+    assert "Table 6" in out  # it was past the tables, writing the first figure
+    assert [p for p in _files(tmp_path) if p != "figs"] == []  # the folder, empty

@@ -74,6 +74,11 @@ class Plan:
         return len(self.path)
 
 
+def _read_only(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
+
+
 class PlanarArm:
     """A chain of n >= 2 revolute links in the plane, base at the origin.
 
@@ -81,6 +86,10 @@ class PlanarArm:
     ----------
     lengths : (n,) float64
         Link lengths, all > 0.
+    limits : (n, 2) float64, optional
+        Lower and upper bounds on the joint angles, radians, compared after wrapping the angle
+        to (-pi, pi]; +-inf for a free side. NaN, lower > upper or a span over 2 pi is refused
+        naming the entry. Kept as :attr:`limits`.
 
     Examples
     --------
@@ -92,17 +101,30 @@ class PlanarArm:
     True
     """
 
-    def __init__(self, lengths: np.ndarray) -> None:
-        # Validated once (shape (n,), n >= 2, finite, > 0) into the core's arm.
-        self._core = _core.Arm(as_float_array("lengths", lengths))
-        lengths = self._core.lengths
-        lengths.flags.writeable = False
-        self._lengths = lengths
+    def __init__(self, lengths: np.ndarray, limits: np.ndarray | None = None) -> None:
+        # Validated once (shape (n,), n >= 2, finite, > 0; limits (n, 2)) into the core's arm.
+        self._core = _core.Arm(
+            as_float_array("lengths", lengths),
+            None if limits is None else as_float_array("limits", limits),
+        )
+        self._lengths = _read_only(self._core.lengths)
+        core_limits = self._core.limits
+        self._limits = None if core_limits is None else _read_only(core_limits)
 
     @property
     def lengths(self) -> np.ndarray:
         """(n,) float64, read-only."""
         return self._lengths
+
+    @property
+    def limits(self) -> np.ndarray | None:
+        """(n, 2) float64, read-only: lower and upper bounds on the joint angles, or None.
+
+        Joint k is within its limits when its joint angle (``theta_1 = q_1``,
+        ``theta_k = q_k - q_(k-1)``), wrapped to (-pi, pi], lies in ``[lower, upper]``; an
+        infinite bound leaves that side free.
+        """
+        return self._limits
 
     @property
     def n(self) -> int:
@@ -115,7 +137,9 @@ class PlanarArm:
         return self._core.reach
 
     def __repr__(self) -> str:
-        return f"PlanarArm({self._lengths.tolist()})"
+        if self._limits is None:
+            return f"PlanarArm({self._lengths.tolist()})"
+        return f"PlanarArm({self._lengths.tolist()}, limits={self._limits.tolist()})"
 
     def fk(self, q: np.ndarray) -> np.ndarray:
         """Joint points ``(..., n + 1, 2)`` of link angles ``q`` ``(..., n)``."""

@@ -68,6 +68,16 @@ pub enum Error {
         /// The outer radius `R_n` of the workspace.
         outer: f64,
     },
+    /// A joint limit that is NaN, the wrong way round or too wide.
+    #[error("limits: entry {index} is {}; {reason}", readable(*value))]
+    BadLimits {
+        /// The entry's index, e.g. `[2, 1]`.
+        index: String,
+        /// Its value.
+        value: f64,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
     /// The link lengths add up to more than a double holds.
     #[error("lengths: the total reach overflows a 64-bit float")]
     ReachOverflow,

@@ -18,6 +18,7 @@ mod geometry;
 mod kernel;
 mod lanes;
 mod layout;
+mod limits;
 mod parallel;
 mod policy;
 
@@ -34,4 +35,5 @@ pub use engine::Run;
 pub use error::{Error, Result};
 pub use kernel::{Status, Wrt, REACH_TOLERANCE};
 pub use layout::{check_lengths_shape, ArrayRef};
+pub use limits::Limits;
 pub use policy::{threads, Seeding, Unreachable, MAX_THREADS};

@@ -8,6 +8,7 @@ use crate::dispatch::SimdPath;
 use crate::engine::Run;
 use crate::kernel::Wrt;
 use crate::layout::{check_lengths_shape, ArrayRef};
+use crate::limits::Limits;
 use crate::policy::{self, Seeding, Unreachable};
 use crate::{Chain, Error};
 use numpy::ndarray::{ArrayD, IxDyn};
@@ -34,6 +35,7 @@ impl From<Error> for PyErr {
             Error::NonFinite { .. }
             | Error::NonPositiveLength { .. }
             | Error::BadOption { .. }
+            | Error::BadLimits { .. }
             | Error::ReachOverflow => InvalidInputError::new_err(message),
             Error::ThreadPool(_) => PlanarikError::new_err(message),
             Error::Interrupted => PyKeyboardInterrupt::new_err(message),
@@ -136,24 +138,55 @@ fn to_numpy<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<O
     Ok(array.into_pyarray(py))
 }
 
-/// A planar arm: its link lengths, validated once (at least two, each finite and `> 0`).
+/// A planar arm: its link lengths (at least two, each finite and `> 0`) and joint limits,
+/// validated once.
 #[pyclass(frozen, module = "planarik._core")]
 struct Arm {
     chain: Chain,
     lengths: Vec<f64>,
+    limits: Option<Limits>,
 }
 
 #[pymethods]
 impl Arm {
     #[new]
-    fn new(lengths: F64Array<'_>) -> PyResult<Self> {
+    #[pyo3(signature = (lengths, limits = None))]
+    fn new(lengths: F64Array<'_>, limits: Option<F64Array<'_>>) -> PyResult<Self> {
         check_lengths_shape(lengths.shape())?;
         let values = entries("lengths", &lengths)?.to_vec();
         let chain = Chain::new(&values)?;
+        let n = chain.n();
+        let limits = match limits {
+            None => None,
+            Some(array) if array.shape() == [n, 2] => {
+                Some(Limits::new(n, entries("limits", &array)?)?)
+            }
+            Some(array) => {
+                return Err(Error::Shape {
+                    arg: "limits",
+                    expected: format!("({n}, 2)"),
+                    got: crate::layout::format_shape(array.shape()),
+                }
+                .into())
+            }
+        };
         Ok(Self {
             chain,
             lengths: values,
+            limits,
         })
+    }
+
+    /// The joint limits `(n, 2)` (lower, upper; radians on the joint angles), or None.
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Option<Out<'py, f64>>> {
+        let Some(limits) = &self.limits else {
+            return Ok(None);
+        };
+        let flat = (0..limits.n())
+            .flat_map(|k| <[f64; 2]>::from(limits.bounds(k)))
+            .collect();
+        to_numpy(py, &[limits.n(), 2], flat).map(Some)
     }
 
     /// The link lengths `(n,)`.

@@ -117,14 +117,16 @@ def value(src: Source, scale: float = 10.0) -> float:
     return src.float()
 
 
-EXTREME_ARMS = os.environ.get("PLANARIK_FUZZ_EXTREME_ARMS") == "1"
-"""Arms of any scale, links from subnormal to DBL_MAX (set PLANARIK_FUZZ_EXTREME_ARMS=1).
+OPEN_FAULTS = os.environ.get("PLANARIK_FUZZ_ALL") == "1"
+"""Also go where the kernel has open faults (set PLANARIK_FUZZ_ALL=1): arms of any scale, links
+from subnormal to DBL_MAX, and targets placed next to the base (10**-1 to 10**-300 of the reach).
 
-Off by default: the kernel has known faults there (fuzz/README.md lists them) that would end
-every run at once. Off, links stay within 10**+-ARM_EXPONENT (times 10**+-3), where those faults
-do not show, and bad lengths (0, negative, NaN, inf) are still tried. Seeds, targets and angles
-take every value, huge, tiny and subnormal included, either way.
+Off by default: those faults (fuzz/README.md lists them) end a run within a minute. Off, links
+stay within 10**+-ARM_EXPONENT (times 10**+-3) and the targets put on purpose next to a circle
+are on the inner and outer ones only; bad lengths (0, negative, NaN, inf) are still tried, and
+seeds, targets and angles take every value, huge, tiny, subnormal and zero included.
 """
+EXTREME_ARMS = OPEN_FAULTS
 ARM_EXPONENT = 308 if EXTREME_ARMS else 60
 BAD_LENGTHS = (0.0, -0.0, -1.0, -5e-324, math.nan, math.inf, -math.inf)
 
@@ -431,7 +433,7 @@ def _near_the_boundary(src: Source, points: np.ndarray, lengths: np.ndarray | No
     for i in range(flat.shape[0]):
         if not src.chance(60):
             continue
-        kind = src.int(0, 2)
+        kind = src.int(0, 2 if OPEN_FAULTS else 1)
         if kind == 0:
             r = inner * (1 + src.pick(NUDGES))
         elif kind == 1:

@@ -8,7 +8,9 @@ what matters).
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
@@ -90,6 +92,22 @@ class PlanarArm:
         Lower and upper bounds on the joint angles, radians, compared after wrapping the angle
         to (-pi, pi]; +-inf for a free side. NaN, lower > upper or a span over 2 pi is refused
         naming the entry. Kept as :attr:`limits`.
+    joint_offsets : (n,) float64, optional, keyword-only
+        Constant angle offsets, radians: with ``joint_signs``, how the arm's joint angles relate
+        to a robot's joint positions, ``theta_k = sign_k * position_k + offset_k`` (what a URDF
+        whose zero pose is not the arm stretched along x gives). Default zeros.
+    joint_signs : (n,) float64 of +-1, optional, keyword-only
+        -1 for a joint whose positions turn the other way (a URDF axis pointing down the
+        plane's normal). Default ones.
+    height : float, keyword-only
+        How far above the robot's base frame the arm's plane is, along its normal (the URDF's
+        offsets along the joint axes). Default 0.
+    base_offset : (2,) float64, optional, keyword-only
+        Where the first joint's axis meets the plane, in the robot's base-frame plane
+        coordinates: planarik's base (its origin) is that axis. Default ``(0, 0)``.
+
+        These four place the arm in a robot's frame, for :meth:`from_urdf`, :meth:`to_urdf`
+        and :mod:`planarik.urdf`'s conversions; solving and planning ignore them.
 
     Examples
     --------
@@ -101,7 +119,16 @@ class PlanarArm:
     True
     """
 
-    def __init__(self, lengths: np.ndarray, limits: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        lengths: np.ndarray,
+        limits: np.ndarray | None = None,
+        *,
+        joint_offsets: np.ndarray | None = None,
+        joint_signs: np.ndarray | None = None,
+        height: float = 0.0,
+        base_offset: np.ndarray | None = None,
+    ) -> None:
         # Validated once (shape (n,), n >= 2, finite, > 0; limits (n, 2)) into the core's arm.
         self._core = _core.Arm(
             as_float_array("lengths", lengths),
@@ -110,6 +137,11 @@ class PlanarArm:
         self._lengths = _read_only(self._core.lengths)
         core_limits = self._core.limits
         self._limits = None if core_limits is None else _read_only(core_limits)
+        from .urdf import check_frame
+
+        self._joint_offsets, self._joint_signs, self._height, self._base_offset = check_frame(
+            self.n, joint_offsets, joint_signs, height, base_offset
+        )
 
     @property
     def lengths(self) -> np.ndarray:
@@ -125,6 +157,28 @@ class PlanarArm:
         infinite bound leaves that side free.
         """
         return self._limits
+
+    @property
+    def joint_offsets(self) -> np.ndarray:
+        """(n,) float64, read-only: ``theta_k = sign_k * position_k + offset_k`` (zeros unless
+        given, e.g. by :meth:`from_urdf`)."""
+        return self._joint_offsets
+
+    @property
+    def joint_signs(self) -> np.ndarray:
+        """(n,) float64 of +-1, read-only: see :attr:`joint_offsets` (ones unless given)."""
+        return self._joint_signs
+
+    @property
+    def height(self) -> float:
+        """The plane's height above the robot's base frame, along its normal (0 unless given)."""
+        return self._height
+
+    @property
+    def base_offset(self) -> np.ndarray:
+        """(2,) float64, read-only: where the first joint's axis is in the robot's base-frame
+        plane coordinates (zeros unless given)."""
+        return self._base_offset
 
     @property
     def n(self) -> int:
@@ -217,3 +271,29 @@ class PlanarArm:
         if solved.any():
             points[solved] = self.fk(q[solved])
         return Plan(self._lengths, path.copy(), q, points, m, status, seeding)
+
+    @classmethod
+    def from_urdf(
+        cls,
+        path_or_string: str | os.PathLike | bytes,
+        base: str | None = None,
+        tip: str | None = None,
+    ) -> PlanarArm:
+        """The arm of a URDF's serial chain of parallel revolute joints (needs
+        ``planarik[urdf]``): see :func:`planarik.urdf.read_urdf`.
+
+        Fixed joints fold into links, joint limits into :attr:`limits` (continuous joints
+        free), angle offsets into :attr:`joint_offsets`, the plane's lift into :attr:`height`.
+        What is not a planar arm (non-parallel axes, a tilting roll or pitch, a prismatic or
+        floating joint, a branching tree without ``tip``) raises
+        :class:`planarik.urdf.URDFError` naming the joint.
+        """
+        from .urdf import read_urdf
+
+        return read_urdf(path_or_string, base, tip)
+
+    def to_urdf(self, path: str | os.PathLike, name: str = "planarik_arm") -> Path:
+        """Write the arm as a URDF file (with its limits): see :func:`planarik.urdf.write_urdf`."""
+        from .urdf import write_urdf
+
+        return write_urdf(self, path, name)

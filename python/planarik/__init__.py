@@ -33,6 +33,7 @@ from .errors import (
     ShapeError,
     UnreachableTargetError,
 )
+from .timing import Trajectory, retime
 
 __all__ = [
     "STATUS_CLAMPED",
@@ -52,12 +53,14 @@ __all__ = [
     "Comparison",
     "SeedingSummary",
     "Summary",
+    "Trajectory",
     "compare",
     "forward_kinematics",
     "manipulability",
     "paths",
     "plot",
     "plan_batch",
+    "retime",
     "simd_path",
     "simd_paths",
     "solve_batch",

@@ -1,0 +1,200 @@
+"""planarik.retime: time-optimal through every planned pose, within the limits at every instant
+(checked on a 1 ms sampling), from rest to rest, within 1% of toppra's own answer."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import planarik
+from planarik import InvalidInputError, ShapeError, paths
+
+ta = pytest.importorskip("toppra")
+import toppra.algorithm  # noqa: E402, F401
+import toppra.constraint  # noqa: E402, F401
+
+from planarik.timing import Trajectory  # noqa: E402
+
+H = 1e-3  # the 1 ms sampling
+EPS = np.finfo(float).eps
+
+LIMITS = [
+    (1.0, 2.0),
+    (0.5, 0.3),
+    ([1.0, 0.8, 0.6, 0.5, 0.4], [2.0, 1.5, 1.0, 1.0, 0.5]),
+]
+
+
+@pytest.fixture(scope="module", params=["initial", "previous"])
+def paper_plan(request, arm, q0):
+    """The paper's path (the line y = a + b x, b = -1, to x = 3) planned with each seeding."""
+    return arm.plan(q0, paths.slope_line(arm.end_effector(q0), -1.0, 3.0), seeding=request.param)
+
+
+def _unwrapped(plan):
+    return np.unwrap(plan.joint_angles, axis=0)
+
+
+def toppra_duration(plan, vmax, amax):
+    """toppra's own answer, from its documented API with its defaults: the same joint path (a
+    not-a-knot cubic spline through the unwrapped joint angles, parametrised by normalised
+    cumulative chord length), the same limits, toppra's own grid and collocation."""
+    theta = _unwrapped(plan)
+    chord = np.linalg.norm(np.diff(theta, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(chord)]) / chord.sum()
+    path = ta.SplineInterpolator(s, theta)
+    n = theta.shape[1]
+    constraints = [
+        ta.constraint.JointVelocityConstraint(np.broadcast_to(vmax, n)),
+        ta.constraint.JointAccelerationConstraint(np.broadcast_to(amax, n)),
+    ]
+    instance = ta.algorithm.TOPPRA(constraints, path, parametrizer="ParametrizeConstAccel")
+    return instance.compute_trajectory(0, 0).duration
+
+
+@pytest.mark.parametrize(("vmax", "amax"), LIMITS)
+def test_duration_within_one_percent_of_toppras_own_answer(paper_plan, vmax, amax):
+    traj = planarik.retime(paper_plan, max_velocity=vmax, max_acceleration=amax)
+    reference = toppra_duration(paper_plan, vmax, amax)
+    assert abs(traj.duration / reference - 1) < 0.01
+
+
+@pytest.mark.parametrize(("vmax", "amax"), LIMITS)
+def test_within_the_limits_on_a_1ms_sampling(paper_plan, vmax, amax):
+    traj = planarik.retime(paper_plan, max_velocity=vmax, max_acceleration=amax)
+    n = paper_plan.link_angles.shape[1]
+    vmax, amax = np.broadcast_to(vmax, n), np.broadcast_to(amax, n)
+    t = np.append(np.arange(0.0, traj.duration, H), traj.duration)
+    theta, velocity, accel = traj.at(t)
+    # The law's own velocity and acceleration: within the limits (retime stretches time by
+    # 1e-12 beyond the exact maxima, so rounding cannot cross them).
+    assert np.all(np.abs(velocity) <= vmax)
+    assert np.all(np.abs(accel) <= amax)
+    # Finite differences of the positions at 1 ms: a first difference over h is the mean
+    # velocity over the step, a second difference a weighted mean of the acceleration, so both
+    # are bounded by the limits up to rounding: each angle (at most |theta| in size) is off by
+    # a few ulps, so the first difference by up to 4 eps |theta| / h, the second by
+    # 8 eps |theta| / h^2.
+    steps = np.diff(t)
+    scale = np.abs(theta).max()
+    mean_velocity = np.diff(theta, axis=0) / steps[:, None]
+    assert np.all(np.abs(mean_velocity) <= vmax + 4 * EPS * scale / steps.min())
+    second = np.diff(theta[:-1], 2, axis=0) / H**2  # over the uniform steps (not the last)
+    assert np.all(np.abs(second) <= amax + 8 * EPS * scale / H**2)
+    # Time-optimal: some limit is reached (to the sampling's resolution).
+    reached = max(np.max(np.abs(velocity) / vmax), np.max(np.abs(accel) / amax))
+    assert reached > 0.999
+
+
+def test_through_every_planned_pose_in_order_from_rest_to_rest(paper_plan):
+    traj = planarik.retime(paper_plan, max_velocity=1.0, max_acceleration=2.0)
+    assert isinstance(traj, Trajectory)
+    m, n = paper_plan.link_angles.shape
+    assert traj.times.shape == (m,) and traj.joint_angles.shape == (m, n)
+    np.testing.assert_array_equal(traj.waypoints, np.arange(m))
+    assert traj.times[0] == 0.0 and np.all(np.diff(traj.times) > 0)
+    np.testing.assert_array_equal(traj.joint_angles, _unwrapped(paper_plan))
+    np.testing.assert_array_equal(traj.joint_angles[0], paper_plan.joint_angles[0])
+    np.testing.assert_array_equal(traj.joint_velocities[[0, -1]], 0.0)
+    _, velocity, _ = traj.at(np.array([0.0, traj.duration]))
+    np.testing.assert_array_equal(velocity, 0.0)
+    # the link angles of the samples are the plan's, modulo 2 pi
+    np.testing.assert_allclose(
+        np.angle(np.exp(1j * (traj.link_angles - paper_plan.link_angles))), 0.0, atol=1e-14
+    )
+    # the law passes through each planned pose at its sample time
+    theta, _, _ = traj.at(traj.times)
+    np.testing.assert_allclose(theta, traj.joint_angles, atol=1e-12)
+
+
+def test_dt_samples_every_step_and_keeps_every_planned_pose(paper_plan):
+    every = planarik.retime(paper_plan, max_velocity=1.0, max_acceleration=2.0)
+    traj = planarik.retime(paper_plan, max_velocity=1.0, max_acceleration=2.0, dt=0.01)
+    assert traj.duration == every.duration
+    assert np.all(np.diff(traj.times) > 0) and np.diff(traj.times).max() <= 0.01 + 1e-15
+    np.testing.assert_array_equal(traj.times[traj.waypoints], every.times)
+    np.testing.assert_array_equal(traj.joint_angles[traj.waypoints], every.joint_angles)
+    ticks = np.arange(0.0, traj.duration, 0.01)
+    assert np.isin(ticks, traj.times).mean() > 0.9  # the regular ticks (bar those at a pose)
+    theta, velocity, accel = traj.at(traj.times)
+    np.testing.assert_allclose(theta, traj.joint_angles, atol=1e-12)
+    np.testing.assert_allclose(velocity[1:-1], traj.joint_velocities[1:-1], atol=1e-12)
+
+
+def test_scalar_limits_are_the_same_limit_for_every_joint(paper_plan):
+    one = planarik.retime(paper_plan, max_velocity=0.7, max_acceleration=1.1)
+    each = planarik.retime(paper_plan, max_velocity=[0.7] * 5, max_acceleration=[1.1] * 5)
+    np.testing.assert_array_equal(one.times, each.times)
+    np.testing.assert_array_equal(one.joint_accelerations, each.joint_accelerations)
+
+
+def test_slower_limits_take_longer_in_proportion(paper_plan):
+    # Halving the velocity limit and quartering the acceleration limit is the same law at half
+    # speed: twice the duration, up to toppra's tolerances.
+    fast = planarik.retime(paper_plan, max_velocity=1.0, max_acceleration=2.0)
+    slow = planarik.retime(paper_plan, max_velocity=0.5, max_acceleration=0.5)
+    assert slow.duration == pytest.approx(2 * fast.duration, rel=1e-5)
+
+
+def test_link_angle_arrays_and_repeated_poses(arm, q0):
+    path = paths.slope_line(arm.end_effector(q0), -1.0, 3.0)
+    plan = arm.plan(q0, np.concatenate([path[:4], path[3:4], path[4:]]))
+    traj = planarik.retime(plan.link_angles, max_velocity=1.0, max_acceleration=2.0)
+    assert traj.waypoints[3] == traj.waypoints[4]  # the repeated pose is one sample
+    assert len(traj.times) == len(plan) - 1
+    still = planarik.retime(np.tile(q0, (3, 1)), max_velocity=1.0, max_acceleration=1.0)
+    assert still.duration == 0.0 and still.times.shape == (1,)
+    np.testing.assert_array_equal(still.waypoints, [0, 0, 0])
+    np.testing.assert_array_equal(still.joint_velocities, 0.0)
+
+
+def test_a_joint_wrapping_past_pi_moves_the_short_way():
+    q = np.array([[3.0, 0.0], [-3.0, 0.0]])  # link 1 from 3 rad to -3 rad: 0.28 rad the short way
+    traj = planarik.retime(q, max_velocity=1.0, max_acceleration=1.0)
+    assert traj.joint_angles[-1, 0] == pytest.approx(2 * math.pi - 3.0)
+    assert traj.duration == pytest.approx(2 * math.sqrt(2 * math.pi - 6.0), rel=1e-6)
+
+
+def test_unreachable_rows_are_refused(arm, q0):
+    plan = arm.plan(q0, np.array([[3.0, 8.0], [40.0, 0.0], [3.0, 7.0]]))
+    assert plan.status[1] == planarik.STATUS_UNREACHABLE
+    with pytest.raises(InvalidInputError, match=r"plan: row 1 is NaN \(an unreachable point\)"):
+        planarik.retime(plan, max_velocity=1.0, max_acceleration=1.0)
+    q = np.zeros((3, 5))
+    q[2, 1] = np.inf
+    with pytest.raises(InvalidInputError, match="link_angles: row 2 is not finite"):
+        planarik.retime(q, max_velocity=1.0, max_acceleration=1.0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        ({"max_velocity": 0.0}, InvalidInputError, "max_velocity: is 0.0; a limit must be"),
+        ({"max_velocity": -1.0}, InvalidInputError, "max_velocity: is -1.0"),
+        ({"max_acceleration": np.nan}, InvalidInputError, "max_acceleration: is nan"),
+        ({"max_acceleration": np.inf}, InvalidInputError, "max_acceleration: is inf"),
+        ({"max_velocity": [1, 1, 0, 1, 1]}, InvalidInputError, r"max_velocity: entry \[2\] is 0"),
+        ({"max_velocity": [1.0, 1.0]}, ShapeError, r"max_velocity: expected a number or shape"),
+        ({"dt": 0.0}, InvalidInputError, "dt: expected None or a finite number > 0"),
+        ({"dt": "fast"}, InvalidInputError, "dt: expected None or a number > 0"),
+    ],
+)
+def test_bad_limits_are_refused(paper_plan, kwargs, error, match):
+    options = {"max_velocity": 1.0, "max_acceleration": 1.0, **kwargs}
+    with pytest.raises(error, match=match):
+        planarik.retime(paper_plan, **options)
+
+
+def test_bad_link_angle_shapes_are_refused():
+    with pytest.raises(ShapeError, match=r"link_angles: expected link angles of shape \(M, n\)"):
+        planarik.retime(np.zeros(5), max_velocity=1.0, max_acceleration=1.0)
+
+
+def test_a_trajectory_made_from_arrays_has_no_law():
+    traj = Trajectory(
+        np.zeros(1), np.zeros((1, 2)), np.zeros((1, 2)), np.zeros((1, 2)), np.zeros(1)
+    )
+    with pytest.raises(planarik.PlanarikError, match="carries no time law"):
+        traj.at(np.zeros(1))

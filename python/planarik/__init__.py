@@ -16,6 +16,7 @@ from .angles import to_joint_angles, to_link_angles
 from .arm import Plan, PlanarArm, Solution
 from .batch import (
     STATUS_CLAMPED,
+    STATUS_OUTSIDE_LIMITS,
     STATUS_SOLVED,
     STATUS_UNREACHABLE,
     PlanBatchResult,
@@ -29,18 +30,23 @@ from .compare import Comparison, SeedingSummary, Summary, compare
 from .errors import (
     InvalidDTypeError,
     InvalidInputError,
+    JointLimitError,
     PlanarikError,
     ShapeError,
     UnreachableTargetError,
 )
+from .objective import Objective
 from .timing import Trajectory, retime
 
 __all__ = [
     "STATUS_CLAMPED",
+    "STATUS_OUTSIDE_LIMITS",
     "STATUS_SOLVED",
     "STATUS_UNREACHABLE",
     "InvalidDTypeError",
     "InvalidInputError",
+    "JointLimitError",
+    "Objective",
     "Plan",
     "PlanBatchResult",
     "PlanarArm",

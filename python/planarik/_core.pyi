@@ -1,12 +1,18 @@
 # The compiled core (rust/src/python.rs). Inputs must already be float64 C-contiguous arrays;
 # planarik's public functions convert them. Checked by `python -m mypy.stubtest planarik._core`.
 
+from typing import final
+
 import numpy as np
 import numpy.typing as npt
+
+# (manipulability measure or None, limit_margin, rest link angles or None, rest_weight)
+_Objective = tuple[str | None, float, npt.NDArray[np.float64] | None, float]
 
 __version__: str
 __all__ = ["Arm", "__version__", "set_simd_path", "simd_path", "simd_paths"]
 
+@final
 class Arm:
     """A planar arm: its link lengths, validated once."""
 
@@ -26,6 +32,8 @@ class Arm:
         seed: npt.NDArray[np.float64],
         target: npt.NDArray[np.float64],
         unreachable: str = "raise",
+        objective: _Objective | None = None,
+        starts: int = 1,
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], int]: ...
     def solve_batch(
         self,
@@ -33,6 +41,8 @@ class Arm:
         targets: npt.NDArray[np.float64],
         unreachable: str = "nan",
         threads: int | None = None,
+        objective: _Objective | None = None,
+        starts: int = 1,
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
     def plan_batch(
         self,
@@ -42,6 +52,8 @@ class Arm:
         unreachable: str = "nan",
         threads: int | None = None,
         one_path: bool = False,
+        objective: _Objective | None = None,
+        starts: int = 1,
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
     def manipulability(
         self,

@@ -18,8 +18,9 @@ import numpy as np
 from . import _core
 from ._convert import as_float_array, check_option, check_shape
 from .angles import to_joint_angles
-from .batch import STATUS_UNREACHABLE
-from .errors import ShapeError
+from .batch import STATUS_OUTSIDE_LIMITS, STATUS_UNREACHABLE
+from .errors import JointLimitError, ShapeError
+from .objective import Objective, check_starts, core_objective
 
 
 class Solution(NamedTuple):
@@ -30,7 +31,7 @@ class Solution(NamedTuple):
     joint_points: np.ndarray
     """(n + 1, 2) float64: joint points, base first, end effector last."""
     status: int
-    """0 solved, 1 clamped, 2 unreachable."""
+    """0 solved, 1 clamped, 2 unreachable (3, outside the limits, raises instead)."""
 
 
 @dataclass(frozen=True)
@@ -49,7 +50,7 @@ class Plan:
     manipulability : (M,) float64
         Manipulability with respect to the link angles (the paper's measure).
     status : (M,) uint8
-        0 solved, 1 clamped, 2 unreachable.
+        0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits.
     seeding : str
         ``"initial"`` or ``"previous"``.
     """
@@ -203,7 +204,15 @@ class PlanarArm:
         """End-effector position ``(..., 2)`` of link angles ``q`` ``(..., n)``."""
         return self.fk(q)[..., -1, :]
 
-    def solve(self, target: np.ndarray, seed: np.ndarray, unreachable: str = "raise") -> Solution:
+    def solve(
+        self,
+        target: np.ndarray,
+        seed: np.ndarray,
+        unreachable: str = "raise",
+        *,
+        objective: Objective | None = None,
+        starts: int = 1,
+    ) -> Solution:
         """Solve one target from the seed configuration.
 
         Parameters
@@ -215,17 +224,46 @@ class PlanarArm:
         unreachable : {"raise", "nan", "clamp"}
             See :func:`planarik.solve_batch`; ``"raise"`` raises
             :class:`UnreachableTargetError` with the distance and the workspace annulus.
+        objective : Objective or None
+            Choose the exact pose that is locally best for it (with the arm's limits); see
+            :func:`planarik.solve_batch`.
+        starts : int
+            Starting poses for the objective or the limits (see :func:`planarik.solve_batch`).
 
         Returns
         -------
         Solution
+
+        Raises
+        ------
+        JointLimitError
+            The arm has limits and no pose within them was found (it names the joint).
         """
         q, points, status = self._core.solve(
             as_float_array("seed", seed),
             as_float_array("target", target),
             check_option("unreachable", unreachable),
+            core_objective(objective),
+            check_starts(starts),
         )
+        if status == STATUS_OUTSIDE_LIMITS:
+            raise self._limit_error(q)
         return Solution(q, points, status)
+
+    def _limit_error(self, q: np.ndarray) -> JointLimitError:
+        """The error for a pose ``q`` that breaks the arm's limits: the worst joint named."""
+        assert self._limits is not None
+        theta = np.angle(np.exp(1j * to_joint_angles(q)))  # wrapped to (-pi, pi]
+        lower, upper = self._limits[:, 0], self._limits[:, 1]
+        broken = np.maximum(np.maximum(lower - theta, theta - upper), 0.0)
+        joint = int(np.argmax(broken))
+        return JointLimitError(
+            f"target: no pose within the joint limits found; the nearest breaks joint {joint} "
+            f"(theta {theta[joint]:.6g} rad outside [{lower[joint]:.6g}, {upper[joint]:.6g}] "
+            f"by {broken[joint]:.3g} rad)",
+            joint,
+            float(broken[joint]),
+        )
 
     def plan(
         self,
@@ -233,6 +271,9 @@ class PlanarArm:
         path: np.ndarray,
         seeding: str = "initial",
         unreachable: str = "nan",
+        *,
+        objective: Objective | None = None,
+        starts: int = 1,
     ) -> Plan:
         """Plan the end effector along ``path`` from the initial configuration ``q0``.
 
@@ -246,6 +287,12 @@ class PlanarArm:
             See :func:`planarik.plan_batch`.
         unreachable : {"nan", "clamp", "raise"}
             See :func:`planarik.solve_batch`.
+        objective : Objective or None
+            Choose each point's exact pose locally best for it (with the arm's limits):
+            "previous" warm-starts each point from the previous optimised pose, "initial"
+            optimises every point from ``q0``. Points outside the limits get status 3.
+        starts : int
+            Starting poses per point (see :func:`planarik.solve_batch`).
 
         Returns
         -------
@@ -264,6 +311,8 @@ class PlanarArm:
             check_option("unreachable", unreachable),
             None,
             True,
+            core_objective(objective),
+            check_starts(starts),
         )
         q, m, status = q[0], m[0], status[0]
         points = np.full((len(path), self.n + 1, 2), np.nan)

@@ -13,6 +13,7 @@ import numpy as np
 
 from . import _core
 from ._convert import as_float_array, check_option, check_threads
+from .objective import Objective, check_starts, core_objective
 
 STATUS_SOLVED = 0
 """Status code: the end effector is on the target."""
@@ -20,6 +21,9 @@ STATUS_CLAMPED = 1
 """Status code: the target was outside the workspace; its nearest workspace point was solved."""
 STATUS_UNREACHABLE = 2
 """Status code: the target was outside the workspace; the row is NaN."""
+STATUS_OUTSIDE_LIMITS = 3
+"""Status code: the target is in reach but no pose within the joint limits was found; the row
+holds the least-violating pose found (only with ``limits``)."""
 
 
 class SolveBatchResult(NamedTuple):
@@ -28,7 +32,7 @@ class SolveBatchResult(NamedTuple):
     link_angles: np.ndarray
     """(B, n) float64: link angles, radians; NaN rows where unreachable."""
     status: np.ndarray
-    """(B,) uint8: 0 solved, 1 clamped, 2 unreachable."""
+    """(B,) uint8: 0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits."""
 
 
 class PlanBatchResult(NamedTuple):
@@ -39,7 +43,7 @@ class PlanBatchResult(NamedTuple):
     manipulability: np.ndarray
     """(B, M) float64: manipulability with respect to the link angles."""
     status: np.ndarray
-    """(B, M) uint8: 0 solved, 1 clamped, 2 unreachable."""
+    """(B, M) uint8: 0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits."""
 
 
 def solve_batch(
@@ -49,6 +53,9 @@ def solve_batch(
     *,
     unreachable: str = "nan",
     threads: int | None = None,
+    objective: Objective | None = None,
+    limits: np.ndarray | None = None,
+    starts: int = 1,
 ) -> SolveBatchResult:
     """Solve many targets, each from its seed configuration.
 
@@ -67,16 +74,31 @@ def solve_batch(
         Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
         A count above the cores is served by the cores.
 
+    objective : Objective or None
+        Choose, among the exact poses of each target, a local optimum of this objective (see
+        :class:`planarik.Objective`) instead of the plain sweep's pose.
+    limits : (n, 2) float64 or None
+        Joint limits (lower, upper on the joint angles, radians, compared wrapped to
+        (-pi, pi]; +-inf for a free side): every pose returned keeps them, or has status 3 and
+        is the least-violating pose found. Without an objective, the limit-satisfying pose
+        nearest the plain sweep's.
+    starts : int
+        With an objective or limits: ``starts - 1`` extra starting poses (a fixed
+        low-discrepancy set inside the limits), keeping the best. With neither, ignored: the
+        result is bitwise the plain sweep's.
+
     Returns
     -------
     SolveBatchResult
         ``link_angles`` (B, n) and ``status`` (B,).
     """
-    q, status = _arm(lengths).solve_batch(
+    q, status = _arm(lengths, limits).solve_batch(
         as_float_array("seeds", seeds),
         as_float_array("targets", targets),
         check_option("unreachable", unreachable),
         check_threads(threads),
+        core_objective(objective),
+        check_starts(starts),
     )
     return SolveBatchResult(q, status)
 
@@ -89,6 +111,9 @@ def plan_batch(
     seeding: str = "initial",
     unreachable: str = "nan",
     threads: int | None = None,
+    objective: Objective | None = None,
+    limits: np.ndarray | None = None,
+    starts: int = 1,
 ) -> PlanBatchResult:
     """Plan many paths of end-effector points.
 
@@ -110,18 +135,34 @@ def plan_batch(
         Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
         A count above the cores is served by the cores.
 
+    objective : Objective or None
+        Choose, among the exact poses of each point, a local optimum of this objective (see
+        :class:`planarik.Objective`) instead of the plain sweep's pose.
+    limits : (n, 2) float64 or None
+        Joint limits (lower, upper on the joint angles, radians, compared wrapped to
+        (-pi, pi]; +-inf for a free side): every pose returned keeps them, or has status 3 and
+        is the least-violating pose found. Without an objective, the limit-satisfying pose
+        nearest the plain sweep's.
+    starts : int
+        With an objective or limits: ``starts - 1`` extra starting poses (a fixed
+        low-discrepancy set inside the limits), keeping the best. With neither, ignored: the
+        result is bitwise the plain sweep's.
+
     Returns
     -------
     PlanBatchResult
         ``link_angles`` (B, M, n), ``manipulability`` (B, M), ``status`` (B, M); one path and
         one ``q0`` give B = 1.
     """
-    q, m, status = _arm(lengths).plan_batch(
+    q, m, status = _arm(lengths, limits).plan_batch(
         as_float_array("q0", q0),
         as_float_array("paths", paths),
         check_option("seeding", seeding),
         check_option("unreachable", unreachable),
         check_threads(threads),
+        False,
+        core_objective(objective),
+        check_starts(starts),
     )
     return PlanBatchResult(q, m, status)
 
@@ -178,6 +219,7 @@ def forward_kinematics(
     return _arm(lengths).forward_kinematics(as_float_array("q", q), check_threads(threads))
 
 
-def _arm(lengths: np.ndarray) -> _core.Arm:
-    """The core's validated arm of ``lengths``."""
-    return _core.Arm(as_float_array("lengths", lengths))
+def _arm(lengths: np.ndarray, limits: np.ndarray | None = None) -> _core.Arm:
+    """The core's validated arm of ``lengths`` (and ``limits``)."""
+    limits = None if limits is None else as_float_array("limits", limits)
+    return _core.Arm(as_float_array("lengths", lengths), limits)

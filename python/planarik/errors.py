@@ -8,6 +8,7 @@ from __future__ import annotations
 
 __all__ = [
     "InvalidDTypeError",
+    "JointLimitError",
     "InvalidInputError",
     "PlanarikError",
     "ShapeError",
@@ -58,3 +59,20 @@ class UnreachableTargetError(PlanarikError, ValueError):
         self.distance = distance
         self.inner = inner
         self.outer = outer
+
+
+class JointLimitError(PlanarikError, ValueError):
+    """A target is in reach, but no pose within the joint limits was found.
+
+    Attributes
+    ----------
+    joint : int
+        The joint (0-based) the least-violating pose found breaks the most.
+    violation : float
+        By how much, radians.
+    """
+
+    def __init__(self, message: str, joint: int, violation: float) -> None:
+        super().__init__(message)
+        self.joint = joint
+        self.violation = violation

@@ -5,12 +5,16 @@
 
 use crate::chain::{Chain, Vec2};
 pub use crate::engine::Single;
-use crate::engine::{self, Independent, PoseOutput, Poses, Previous, Run};
+use crate::engine::{
+    self, Independent, PoseOutput, Poses, Previous, ResolvedPaths, ResolvedRows, Run,
+};
 use crate::error::{format_index, Error, Result};
 use crate::kernel::goal;
+use crate::kernel::Status;
 use crate::kernel::Wrt;
 use crate::lanes::{F, P};
 use crate::layout::{plan_inputs, pose_rows, single_inputs, solve_inputs, ArrayRef, Broadcast};
+pub use crate::optimize::Redundancy;
 use crate::parallel::Rows;
 use crate::policy::{Seeding, Unreachable};
 
@@ -18,11 +22,11 @@ use crate::policy::{Seeding, Unreachable};
 /// operations as a row of [`solve_batch_into`], without the batch machinery.
 ///
 /// ```
-/// use planarik::{solve_one, ArrayRef, Chain, Status, Unreachable};
+/// use planarik::{solve_one, ArrayRef, Chain, Redundancy, Status, Unreachable};
 /// let arm = Chain::new(&[1.0, 1.0, 1.0]).unwrap();
 /// let (seed, target) = ([1.0, 0.5, 0.0], [1.5, 1.0]);
-/// let s = solve_one(&arm, ArrayRef::new(&seed, &[3]), ArrayRef::new(&target, &[2]), Unreachable::Raise)
-///     .unwrap();
+/// let (seed, target) = (ArrayRef::new(&seed, &[3]), ArrayRef::new(&target, &[2]));
+/// let s = solve_one(&arm, seed, target, Unreachable::Raise, &Redundancy::NONE).unwrap();
 /// assert_eq!(s.status, Status::Solved);
 /// assert!((s.joint_points[6] - 1.5).abs() < 1e-15 && (s.joint_points[7] - 1.0).abs() < 1e-15);
 /// ```
@@ -31,6 +35,7 @@ pub fn solve_one(
     seed: ArrayRef<'_>,
     target: ArrayRef<'_>,
     policy: Unreachable,
+    how: &Redundancy<'_>,
 ) -> Result<Single> {
     let n = chain.n();
     single_inputs(n, seed, target)?;
@@ -38,13 +43,26 @@ pub fn solve_one(
     if policy == Unreachable::Raise {
         refuse_unreachable(chain, "target", target.data, |_| Vec::new())?;
     }
-    let internal = chain.internal(user_target);
-    Ok(engine::single(
-        chain,
-        seed.data,
-        internal,
-        policy == Unreachable::Clamp,
-    ))
+    let internal = engine::internal(chain, user_target);
+    let clamp = policy == Unreachable::Clamp;
+    if !how.active() {
+        return Ok(engine::single(chain, seed.data, internal, clamp));
+    }
+    let resolved = crate::optimize::resolve(chain, how, seed.data, internal, clamp);
+    let mut single = Single {
+        link_angles: resolved.q,
+        joint_points: vec![f64::NAN; 2 * (n + 1)],
+        status: resolved.status,
+    };
+    if single.status == Status::Unreachable {
+        single.link_angles.fill(f64::NAN);
+    } else {
+        let points = joint_points(chain, &single.link_angles);
+        for (pair, p) in single.joint_points.chunks_exact_mut(2).zip(points) {
+            pair.copy_from_slice(&[p.x * chain.scale(), p.y * chain.scale()]);
+        }
+    }
+    Ok(single)
 }
 
 /// Forward kinematics of one pose: the `n + 1` joint points (internal units) of link angles
@@ -76,11 +94,13 @@ pub fn solve_rows(chain: &Chain, seeds: ArrayRef<'_>, targets: ArrayRef<'_>) -> 
 
 /// Solves `targets` `(B, 2)` from `seeds` (link angles, `(n,)` shared by all or `(B, n)`) into
 /// `link_angles` `(B, n)` (NaN rows for unreachable targets) and `status` `(B,)`.
+#[allow(clippy::too_many_arguments)] // inputs, two options, how it runs, two outputs
 pub fn solve_batch_into(
     chain: &Chain,
     seeds: ArrayRef<'_>,
     targets: ArrayRef<'_>,
     policy: Unreachable,
+    how: &Redundancy<'_>,
     run: &Run<'_>,
     link_angles: &mut [f64],
     status: &mut [u8],
@@ -108,6 +128,13 @@ pub fn solve_batch_into(
         Rows::new(status, 1),
         None::<Rows<f64>>,
     );
+    if how.active() {
+        let job = ResolvedRows {
+            rows: job,
+            how: *how,
+        };
+        return engine::run(run, out, 50 * (n + 1), &job);
+    }
     engine::run(run, out, n + 1, &job)
 }
 
@@ -130,12 +157,14 @@ pub struct PlanOut<'a> {
 
 /// Plans paths `(M, 2)` or `(B, M, 2)` from initial link angles `q0` `(n,)` or `(B, n)`, seeding
 /// every point as `seeding` says. One path and one `q0` plan `B = 1`.
+#[allow(clippy::too_many_arguments)] // inputs, three options, how it runs, the outputs
 pub fn plan_batch_into(
     chain: &Chain,
     q0: ArrayRef<'_>,
     paths: ArrayRef<'_>,
     seeding: Seeding,
     policy: Unreachable,
+    how: &Redundancy<'_>,
     run: &Run<'_>,
     out: PlanOut<'_>,
 ) -> Result<()> {
@@ -177,6 +206,13 @@ pub fn plan_batch_into(
                 Rows::new(out.status, 1),
                 Some(Rows::new(out.manipulability, 1)),
             );
+            if how.active() {
+                let job = ResolvedRows {
+                    rows: job,
+                    how: *how,
+                };
+                return engine::run(run, buffers, 50 * (n + 1), &job);
+            }
             engine::run(run, buffers, n + 1, &job)
         }
         // Each path is a chain of dependent solves: parallel over paths.
@@ -193,6 +229,13 @@ pub fn plan_batch_into(
                 Rows::new(out.manipulability, points),
                 Rows::new(out.status, points),
             );
+            if how.active() {
+                let job = ResolvedPaths {
+                    paths: job,
+                    how: *how,
+                };
+                return engine::run(run, buffers, 50 * points * (n + 1), &job);
+            }
             engine::run(run, buffers, points * (n + 1), &job)
         }
     }

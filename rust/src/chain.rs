@@ -137,7 +137,14 @@ fn scale_of(total: f64) -> Result<f64> {
     if !total.is_finite() {
         return Err(Error::ReachOverflow);
     }
-    let exponent = total.log2().floor() as i32;
+    // The binary exponent, read off the bits for a normal number: log2 of a double just below
+    // a power of two can round up to it.
+    let biased = ((total.to_bits() >> 52) & 0x7ff) as i32;
+    let exponent = if biased > 0 {
+        biased - 1023
+    } else {
+        total.log2().floor() as i32
+    };
     // 2^exponent in two factors: for a reach below 2^-1022, 2f64.powi(exponent) is computed as
     // 1 / 2^-exponent, which overflows to infinity and gives 0.
     let half = exponent / 2;

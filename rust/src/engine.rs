@@ -16,6 +16,7 @@ use crate::error::Result;
 use crate::kernel::{joint_points, manipulability, sweep, Status, Wrt};
 use crate::lanes::{F, P};
 use crate::layout::Broadcast;
+use crate::optimize::{resolve, Redundancy, Resolved};
 use crate::parallel::{block_rows, for_each_block, Rows, SplitRows};
 
 /// How a call runs: its threads, its SIMD path and how the caller asks it to stop.
@@ -158,11 +159,25 @@ fn targets<const W: usize>(
     paths: &Broadcast<'_>,
     rows: [(usize, usize); W],
 ) -> P<W> {
-    let at = |i: usize, axis: usize| {
+    let at = |i: usize| {
         let (b, point) = rows[i];
-        paths.row(b)[2 * point + axis] / chain.scale()
+        let xy = &paths.row(b)[2 * point..2 * point + 2];
+        internal(chain, crate::Vec2::new(xy[0], xy[1]))
     };
-    P::new(F::from_fn(|i| at(i, 0)), F::from_fn(|i| at(i, 1)))
+    let points: [crate::Vec2; W] = std::array::from_fn(at);
+    P::new(F::from_fn(|i| points[i].x), F::from_fn(|i| points[i].y))
+}
+
+/// A user point in internal units. A target far beyond a tiny arm's reach can overflow there:
+/// it keeps its direction at a distance that is still far beyond the reach.
+#[inline(always)]
+pub(crate) fn internal(chain: &Chain, p: crate::Vec2) -> crate::Vec2 {
+    let scaled = chain.internal(p);
+    if scaled.x.is_finite() && scaled.y.is_finite() {
+        return scaled;
+    }
+    let largest = p.x.abs().max(p.y.abs());
+    p / largest * 1e300
 }
 
 /// The outputs of independent rows: link angles `(rows, n)`, statuses and, for plans,
@@ -212,7 +227,7 @@ impl Job<RowsOut<'_>> for Independent<'_> {
             });
             let measured = m.as_ref().map(|_| {
                 new[n] = end;
-                manipulability(&new, Wrt::Link) * area(chain)
+                to_area(chain, manipulability(&new, Wrt::Link))
             });
             for (i, code) in codes.into_iter().enumerate().take(valid) {
                 status.data[start + i] = code as u8;
@@ -263,7 +278,7 @@ impl Job<PathsOut<'_>> for Previous<'_> {
                     new[k] = p;
                 });
                 new[n] = end;
-                let measured = manipulability(&new, Wrt::Link) * area(chain);
+                let measured = to_area(chain, manipulability(&new, Wrt::Link));
                 for (i, code) in codes.iter().enumerate().take(valid) {
                     status.data[row(i)] = *code as u8;
                     let unreachable = *code == Status::Unreachable;
@@ -315,7 +330,7 @@ impl Job<Rows<'_, f64>> for Poses<'_> {
             let out = &mut out.data[start * width..(start + valid) * width];
             match self.output {
                 PoseOutput::Manipulability(wrt) => {
-                    let m = manipulability(&points, wrt) * area(chain);
+                    let m = to_area(chain, manipulability(&points, wrt));
                     out.copy_from_slice(&m.0[..valid]);
                 }
                 PoseOutput::JointPoints => {
@@ -332,8 +347,108 @@ impl Job<Rows<'_, f64>> for Poses<'_> {
     }
 }
 
-/// Manipulability is an area (length squared): internal units back to the user's.
+/// Manipulability is an area (length squared): internal units back to the user's, one scale
+/// at a time so that 0 stays 0 and a finite value overflows only if the area itself does.
 #[inline(always)]
-pub(crate) fn area(chain: &Chain) -> f64 {
-    chain.scale() * chain.scale()
+pub(crate) fn to_area<const W: usize>(chain: &Chain, m: F<W>) -> F<W> {
+    m * chain.scale() * chain.scale()
+}
+
+/// The manipulability (link angles, user units) of one pose `q`.
+fn measure_one(chain: &Chain, q: &[f64]) -> f64 {
+    let mut points = vec![P::<1>::zero(); chain.n() + 1];
+    joint_points(chain, |i| F([q[i]]), |k, p| points[k] = p);
+    to_area(chain, manipulability(&points, Wrt::Link)).0[0]
+}
+
+/// Writes one resolved row: its angles (NaN if unreachable), status and, for plans, its
+/// manipulability.
+fn put_resolved(
+    chain: &Chain,
+    resolved: &Resolved,
+    q: &mut [f64],
+    status: &mut u8,
+    m: Option<&mut f64>,
+) {
+    *status = resolved.status as u8;
+    let unreachable = resolved.status == Status::Unreachable;
+    if unreachable {
+        q.fill(f64::NAN);
+    } else {
+        q.copy_from_slice(&resolved.q);
+    }
+    if let Some(m) = m {
+        *m = if unreachable {
+            f64::NAN
+        } else {
+            measure_one(chain, &resolved.q)
+        };
+    }
+}
+
+/// [`Independent`] rows with their poses chosen by an objective and limits, one row at a time.
+pub(crate) struct ResolvedRows<'a> {
+    pub rows: Independent<'a>,
+    pub how: Redundancy<'a>,
+}
+
+impl Job<RowsOut<'_>> for ResolvedRows<'_> {
+    fn block<const W: usize>(&self, first: usize, (q, status, mut m): RowsOut<'_>) {
+        let rows = &self.rows;
+        let (chain, n) = (rows.chain, rows.chain.n());
+        for r in 0..status.data.len() {
+            let row = first + r;
+            let (b, point) = (row / rows.points, row % rows.points);
+            let xy = &rows.paths.row(b)[2 * point..2 * point + 2];
+            let target = internal(chain, crate::Vec2::new(xy[0], xy[1]));
+            let seed = rows.seeds.row(rows.seeds.key(b));
+            let resolved = resolve(chain, &self.how, seed, target, rows.clamp);
+            let m = m.as_mut().map(|m| &mut m.data[r]);
+            put_resolved(
+                chain,
+                &resolved,
+                &mut q.data[r * n..(r + 1) * n],
+                &mut status.data[r],
+                m,
+            );
+        }
+    }
+}
+
+/// [`Previous`] paths with their poses chosen by an objective and limits: each point is
+/// resolved from the previous point's resolved pose, one path at a time.
+pub(crate) struct ResolvedPaths<'a> {
+    pub paths: Previous<'a>,
+    pub how: Redundancy<'a>,
+}
+
+impl Job<PathsOut<'_>> for ResolvedPaths<'_> {
+    fn block<const W: usize>(&self, first: usize, (q, m, status): PathsOut<'_>) {
+        let job = &self.paths;
+        let (chain, n, points) = (job.chain, job.chain.n(), job.points);
+        for p in 0..status.data.len() / points.max(1) {
+            let b = first + p;
+            let mut seed = job.q0.row(b).to_vec();
+            let path = job.paths.row(b);
+            for point in 0..points {
+                let target = internal(
+                    chain,
+                    crate::Vec2::new(path[2 * point], path[2 * point + 1]),
+                );
+                let resolved = resolve(chain, &self.how, &seed, target, job.clamp);
+                let row = p * points + point;
+                let out = &mut q.data[row * n..(row + 1) * n];
+                put_resolved(
+                    chain,
+                    &resolved,
+                    out,
+                    &mut status.data[row],
+                    Some(&mut m.data[row]),
+                );
+                if resolved.status != Status::Unreachable {
+                    seed = resolved.q; // warm start: track the optimum along the path
+                }
+            }
+        }
+    }
 }

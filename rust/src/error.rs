@@ -68,6 +68,14 @@ pub enum Error {
         /// The outer radius `R_n` of the workspace.
         outer: f64,
     },
+    /// An objective field that is out of range or of the wrong shape.
+    #[error("objective.{field}: {message}")]
+    BadObjective {
+        /// The field's name, e.g. `rest_weight`.
+        field: &'static str,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A joint limit that is NaN, the wrong way round or too wide.
     #[error("limits: entry {index} is {}; {reason}", readable(*value))]
     BadLimits {

@@ -23,10 +23,9 @@ pub(crate) fn x_axis<const W: usize>() -> P<W> {
 /// by rounding give the point of circle(0, `r0`) nearest the other circle. Concentric circles
 /// (`center = 0`) have no preferred point: the answer keeps the direction of `near`.
 ///
-/// Accurate when one radius is tiny next to the other (link ratios of 1e8 and more): with
-/// `a` the chord's distance from the origin along the axis, both `r0 - a` and `r0 + a` come from
-/// products of differences of the inputs (Heron's factors), never as a difference of two nearly
-/// equal rounded numbers, so the half chord `sqrt((r0 - a)(r0 + a))` keeps its digits.
+/// Accurate when one radius is tiny next to the other (link ratios of 1e8 and more) and when the
+/// centres nearly coincide: the half chord comes from the area of the triangle of the centres
+/// and the intersection (Kahan's formula), never as `sqrt(r0^2 - a^2)` of nearly equal numbers.
 #[inline(always)]
 pub(crate) fn nearer_intersection<const W: usize>(
     r0: F<W>,
@@ -37,15 +36,20 @@ pub(crate) fn nearer_intersection<const W: usize>(
     let d = center.norm();
     let half_inverse = F::splat(0.5) / d;
     let axis = center.scale(F::splat(2.0) * half_inverse);
-    // 2d (r0 - a) = r1^2 - (d - r0)^2 and 2d (r0 + a) = (d + r0)^2 - r1^2.
-    let (gap, span) = (d - r0, d + r0);
-    let inside = (r1 - gap) * (r1 + gap) * half_inverse;
-    let outside = (span - r1) * (span + r1) * half_inverse;
-    // Take `a` from the smaller factor: its cancellation is the exact one.
-    let along = inside.le(outside).select(r0 - inside, outside - r0);
+    let (sum, diff) = (r0 + r1, r1 - r0);
+    // `a` itself, (d^2 + r0^2 - r1^2) / 2d, cancels only where it is near 0.
+    let along = (d - diff * sum * (F::splat(2.0) * half_inverse)) * F::splat(0.5);
     let along = along.max(-r0).min(r0);
     let zero = F::splat(0.0);
-    let half_chord = (inside.max(zero) * outside.max(zero)).sqrt();
+    // The half chord is twice the area of the triangle (d, r0, r1) over d: Kahan's formula, with
+    // the sides sorted, keeps it accurate for any triangle, needle-thin ones included, and two
+    // roots keep its product of four lengths from overflowing.
+    let high = d.max(r0).max(r1);
+    let low = d.min(r0).min(r1);
+    let mid = d.min(r0).max(d.max(r0).min(r1));
+    let wide = (high + (mid + low)) * (high + (mid - low));
+    let thin = (low - (high - mid)) * (low + (high - mid));
+    let half_chord = wide.max(zero).sqrt() * thin.max(zero).sqrt() * half_inverse;
     let side = axis.left();
     let sign = side
         .dot(near)
@@ -84,6 +88,20 @@ mod tests {
         assert_eq!((p.x.0[0], p.y.0[0]), (4.0, 3.0));
         let q = nearer_intersection(F([5.0]), one(8.0, 0.0), F([5.0]), one(0.0, -1.0));
         assert_eq!((q.x.0[0], q.y.0[0]), (4.0, -3.0));
+    }
+
+    #[test]
+    fn nearly_concentric_equal_circles_keep_their_digits() {
+        // circle(0, 1) and circle((d, 0), 1) meet at x = d / 2, y = sqrt(1 - d^2 / 4).
+        for d in [1e-12, 1e-8, 1e-300] {
+            let p = nearer_intersection(F([1.0]), one(d, 0.0), F([1.0]), one(0.0, 1.0));
+            assert!(
+                (p.x.0[0] - d / 2.0).abs() <= 1e-16,
+                "d {d}: x {:e}",
+                p.x.0[0]
+            );
+            assert!((p.y.0[0] - 1.0).abs() <= 1e-16);
+        }
     }
 
     #[test]

@@ -28,6 +28,9 @@ pub enum Status {
     Clamped = 1,
     /// The target was outside the workspace and nothing was solved.
     Unreachable = 2,
+    /// The target is in reach but no pose within the joint limits was found: the row holds the
+    /// least-violating pose found (redundancy resolution only; the sweep never gives it).
+    OutsideLimits = 3,
 }
 
 /// Which angles the Jacobian of [`manipulability`] differentiates by.
@@ -286,5 +289,7 @@ pub(crate) fn manipulability<const W: usize>(points: &[P<W>], wrt: Wrt) -> F<W> 
         let r = v - ratio * u;
         residual = residual + r * r;
     }
-    long.eq(zero).select(zero, (long * residual).sqrt())
+    // sqrt(long) sqrt(residual): their product is a length to the fourth, which overflows or
+    // underflows for arms whose reach is beyond 1e77 or below 1e-77.
+    long.eq(zero).select(zero, long.sqrt() * residual.sqrt())
 }

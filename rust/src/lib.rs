@@ -19,6 +19,8 @@ mod kernel;
 mod lanes;
 mod layout;
 mod limits;
+mod objective;
+mod optimize;
 mod parallel;
 mod policy;
 
@@ -27,7 +29,7 @@ mod python;
 
 pub use api::{
     forward_kinematics_into, joint_points, manipulability_into, plan_batch_into, plan_shape,
-    pose_count, solve_batch_into, solve_one, solve_rows, PlanOut, Single,
+    pose_count, solve_batch_into, solve_one, solve_rows, PlanOut, Redundancy, Single,
 };
 pub use chain::{Chain, Vec2};
 pub use dispatch::SimdPath;
@@ -36,4 +38,5 @@ pub use error::{Error, Result};
 pub use kernel::{Status, Wrt, REACH_TOLERANCE};
 pub use layout::{check_lengths_shape, ArrayRef};
 pub use limits::Limits;
+pub use objective::Objective;
 pub use policy::{threads, Seeding, Unreachable, MAX_THREADS};

@@ -3,12 +3,13 @@
 //! and return new numpy arrays. Core errors become planarik's exceptions through one `From`.
 //! No math lives here.
 
-use crate::api::{self, PlanOut};
+use crate::api::{self, PlanOut, Redundancy};
 use crate::dispatch::SimdPath;
 use crate::engine::Run;
 use crate::kernel::Wrt;
 use crate::layout::{check_lengths_shape, ArrayRef};
 use crate::limits::Limits;
+use crate::objective::Objective;
 use crate::policy::{self, Seeding, Unreachable};
 use crate::{Chain, Error};
 use numpy::ndarray::{ArrayD, IxDyn};
@@ -36,6 +37,7 @@ impl From<Error> for PyErr {
             | Error::NonPositiveLength { .. }
             | Error::BadOption { .. }
             | Error::BadLimits { .. }
+            | Error::BadObjective { .. }
             | Error::ReachOverflow => InvalidInputError::new_err(message),
             Error::ThreadPool(_) => PlanarikError::new_err(message),
             Error::Interrupted => PyKeyboardInterrupt::new_err(message),
@@ -138,6 +140,57 @@ fn to_numpy<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<O
     Ok(array.into_pyarray(py))
 }
 
+/// An objective as the Python layer passes it: `(measure, limit_margin, rest, rest_weight)`.
+type ObjectiveArgs<'py> = (Option<String>, f64, Option<F64Array<'py>>, f64);
+
+/// The validated objective of `args` for an arm of `n` links.
+fn objective_of(n: usize, args: Option<ObjectiveArgs<'_>>) -> PyResult<Option<Objective>> {
+    let Some((measure, limit_margin, rest, rest_weight)) = args else {
+        return Ok(None);
+    };
+    let measure = match measure.as_deref() {
+        None => None,
+        Some(name) => Some(Wrt::parse(name).map_err(|_| Error::BadObjective {
+            field: "manipulability",
+            message: format!("expected 'link', 'joint' or None, got {name:?}"),
+        })?),
+    };
+    let rest = match rest {
+        None => None,
+        Some(array) if array.ndim() == 1 => Some(entries("objective.rest", &array)?.to_vec()),
+        Some(array) => {
+            return Err(Error::BadObjective {
+                field: "rest",
+                message: format!(
+                    "expected shape ({n},), got {}",
+                    crate::layout::format_shape(array.shape())
+                ),
+            }
+            .into())
+        }
+    };
+    Ok(Some(Objective::new(
+        n,
+        measure,
+        limit_margin,
+        rest,
+        rest_weight,
+    )?))
+}
+
+/// `starts` checked: an integer in 1..=1024.
+fn starts_of(starts: i64) -> PyResult<usize> {
+    match starts {
+        1..=1024 => Ok(starts as usize),
+        _ => Err(Error::BadOption {
+            arg: "starts",
+            allowed: "an integer in 1..1024",
+            got: starts.to_string(),
+        }
+        .into()),
+    }
+}
+
 /// A planar arm: its link lengths (at least two, each finite and `> 0`) and joint limits,
 /// validated once.
 #[pyclass(frozen, module = "planarik._core")]
@@ -207,19 +260,25 @@ impl Arm {
         self.chain.workspace()
     }
 
-    #[pyo3(signature = (seed, target, unreachable = "raise"))]
+    #[pyo3(signature = (seed, target, unreachable = "raise", objective = None, starts = 1))]
     fn solve<'py>(
         &self,
         py: Python<'py>,
         seed: F64Array<'py>,
         target: F64Array<'py>,
         unreachable: &str,
+        objective: Option<ObjectiveArgs<'py>>,
+        starts: i64,
     ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, u8)> {
         let policy = Unreachable::parse(unreachable)?;
         let (seed, target) = (borrow("seed", &seed)?, borrow("target", &target)?);
+        let objective = objective_of(self.chain.n(), objective)?;
+        let how = self.redundancy(objective.as_ref(), starts_of(starts)?);
         // Microseconds of work: releasing the GIL would cost more than it frees.
-        let single = catch_unwind(|| api::solve_one(&self.chain, seed, target, policy))
-            .map_err(|_| panicked())??;
+        let single = catch_unwind(AssertUnwindSafe(|| {
+            api::solve_one(&self.chain, seed, target, policy, &how)
+        }))
+        .map_err(|_| panicked())??;
         let n = self.chain.n();
         Ok((
             to_numpy(py, &[n], single.link_angles)?,
@@ -228,7 +287,10 @@ impl Arm {
         ))
     }
 
-    #[pyo3(signature = (seeds, targets, unreachable = "nan", threads = None))]
+    #[pyo3(signature = (
+        seeds, targets, unreachable = "nan", threads = None, objective = None, starts = 1
+    ))]
+    #[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
     fn solve_batch<'py>(
         &self,
         py: Python<'py>,
@@ -236,8 +298,12 @@ impl Arm {
         targets: F64Array<'py>,
         unreachable: &str,
         threads: Option<i64>,
+        objective: Option<ObjectiveArgs<'py>>,
+        starts: i64,
     ) -> PyResult<(Out<'py, f64>, Out<'py, u8>)> {
         let policy = Unreachable::parse(unreachable)?;
+        let objective = objective_of(self.chain.n(), objective)?;
+        let how = self.redundancy(objective.as_ref(), starts_of(starts)?);
         let (seeds, targets) = (borrow("seeds", &seeds)?, borrow("targets", &targets)?);
         let chain = &self.chain;
         let rows = api::solve_rows(chain, seeds, targets)?;
@@ -249,14 +315,15 @@ impl Arm {
             let (mut q_rw, mut status_rw) = (writer(&q)?, writer(&status)?);
             let (q_out, status_out) = (slice_mut(&mut q_rw)?, slice_mut(&mut status_rw)?);
             detached(py, threads, |run| {
-                api::solve_batch_into(chain, seeds, targets, policy, run, q_out, status_out)
+                api::solve_batch_into(chain, seeds, targets, policy, &how, run, q_out, status_out)
             })?;
         }
         Ok((q, status))
     }
 
     #[pyo3(signature = (
-        q0, paths, seeding = "initial", unreachable = "nan", threads = None, one_path = false
+        q0, paths, seeding = "initial", unreachable = "nan", threads = None, one_path = false,
+        objective = None, starts = 1
     ))]
     #[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
     fn plan_batch<'py>(
@@ -268,9 +335,13 @@ impl Arm {
         unreachable: &str,
         threads: Option<i64>,
         one_path: bool,
+        objective: Option<ObjectiveArgs<'py>>,
+        starts: i64,
     ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
         let seeding = Seeding::parse(seeding)?;
         let policy = Unreachable::parse(unreachable)?;
+        let objective = objective_of(self.chain.n(), objective)?;
+        let how = self.redundancy(objective.as_ref(), starts_of(starts)?);
         let (q0, paths) = (borrow("q0", &q0)?, borrow("paths", &paths)?);
         // `PlanarArm.plan` takes one `path`: its errors should say so.
         let named = |e: Error| {
@@ -293,7 +364,8 @@ impl Arm {
                 status: slice_mut(&mut status_rw)?,
             };
             detached(py, threads, |run| {
-                api::plan_batch_into(chain, q0, paths, seeding, policy, run, out).map_err(named)
+                api::plan_batch_into(chain, q0, paths, seeding, policy, &how, run, out)
+                    .map_err(named)
             })?;
         }
         Ok((q, manipulability, status))
@@ -343,6 +415,17 @@ impl Arm {
             })?;
         }
         Ok(points)
+    }
+}
+
+impl Arm {
+    /// How poses are chosen: `objective`, the arm's limits and `starts`.
+    fn redundancy<'a>(&'a self, objective: Option<&'a Objective>, starts: usize) -> Redundancy<'a> {
+        Redundancy {
+            objective,
+            limits: self.limits.as_ref(),
+            starts,
+        }
     }
 }
 

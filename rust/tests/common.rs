@@ -2,7 +2,8 @@
 #![allow(dead_code, unused_imports)]
 
 pub use planarik::{
-    ArrayRef, Chain, Error, PlanOut, Run, Seeding, SimdPath, Status, Unreachable, Vec2, Wrt,
+    ArrayRef, Chain, Error, PlanOut, Redundancy, Run, Seeding, SimdPath, Status, Unreachable, Vec2,
+    Wrt,
 };
 
 /// Link angles `(B, n)` and statuses `(B,)` of a batch.
@@ -57,6 +58,7 @@ pub fn solve_batch_on(
         seeds,
         targets,
         policy,
+        &Redundancy::NONE,
         run,
         &mut out.link_angles,
         &mut out.status,
@@ -96,7 +98,16 @@ pub fn plan_batch_on(
         manipulability: &mut out.manipulability,
         status: &mut out.status,
     };
-    planarik::plan_batch_into(chain, q0, paths, seeding, policy, run, buffers)?;
+    planarik::plan_batch_into(
+        chain,
+        q0,
+        paths,
+        seeding,
+        policy,
+        &Redundancy::NONE,
+        run,
+        buffers,
+    )?;
     Ok(out)
 }
 
@@ -133,6 +144,7 @@ pub fn solve_with_angles(
         ArrayRef::new(seed, &[seed.len()]),
         ArrayRef::new(&xy, &[2]),
         policy,
+        &Redundancy::NONE,
     )
     .unwrap();
     let points = single

@@ -1,0 +1,83 @@
+"""Regression tests of the kernel faults the fuzzers found, each against an independent value.
+
+K1-K5 in fuzz/README.md: lengths lost next to the base (equal first links), a plan's
+manipulability not that of its own angles, a clamp that lost its direction on a tiny arm,
+manipulability overflowing or underflowing on huge or tiny arms, a link at DBL_MAX.
+"""
+
+from __future__ import annotations
+
+import mpmath
+import numpy as np
+import pytest
+
+import planarik
+
+mpmath.mp.dps = 50
+
+
+def mp_manipulability(lengths, q, wrt="link"):
+    """sqrt(det(J J^T)) at 50 digits, from the link angles."""
+    cols = [
+        (
+            -mpmath.mpf(float(length)) * mpmath.sin(mpmath.mpf(float(a))),
+            mpmath.mpf(float(length)) * mpmath.cos(mpmath.mpf(float(a))),
+        )
+        for length, a in zip(lengths, q)
+    ]
+    if wrt == "joint":
+        cols = [tuple(sum(c[i] for c in cols[k:]) for i in range(2)) for k in range(len(cols))]
+    xx = sum(c[0] ** 2 for c in cols)
+    yy = sum(c[1] ** 2 for c in cols)
+    xy = sum(c[0] * c[1] for c in cols)
+    return mpmath.sqrt(max(xx * yy - xy * xy, 0))
+
+
+@pytest.mark.parametrize("distance", [1e-12, 1e-9, 1e-6, 1e-3])
+def test_equal_first_links_keep_their_length_next_to_the_base(distance):
+    sol = planarik.PlanarArm([1.0, 1.0]).solve([distance, distance], [0.3, 2.0])
+    links = np.linalg.norm(np.diff(sol.joint_points, axis=0), axis=1)
+    assert np.abs(links - 1.0).max() <= 2e-12
+    assert np.abs(sol.joint_points[-1] - distance).max() <= 2e-12
+
+
+def test_a_plan_at_the_base_measures_its_own_angles():
+    lengths = [1.0, 1.0, 2.0, 5.0, 3.0, 2.0]
+    result = planarik.plan_batch(lengths, np.full(6, -6.1525099999999995), [[0.0, 0.0]])
+    expected = float(mp_manipulability(lengths, result.link_angles[0, 0]))
+    assert result.manipulability[0, 0] == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_tiny_arm_clamps_a_far_target_along_its_direction():
+    result = planarik.solve_batch(
+        [1e-308, 1e-308], [0.0, 0.0], [[np.pi, np.pi]], unreachable="clamp"
+    )
+    assert result.status[0] == planarik.STATUS_CLAMPED
+    np.testing.assert_allclose(result.link_angles[0], [np.pi / 4, np.pi / 4], atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("lengths", "q", "wrt"),
+    [
+        ([1e200, 1e200], [0.3, 1.2], "link"),
+        ([6.5e83, 5e82, 1.2e79, 4.7e80], [0.1, 0.5, 1.0, 2.0], "joint"),
+        ([3e-86, 4e-86, 1.26e-86], [0.1, 0.9, 2.0], "link"),
+        ([3e-86, 4e-86, 1.26e-86], [0.1, 0.9, 2.0], "joint"),
+    ],
+)
+def test_manipulability_scales_with_the_arm(lengths, q, wrt):
+    expected = float(mp_manipulability(lengths, q, wrt))
+    assert planarik.manipulability(lengths, q, wrt=wrt) == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_stretched_huge_arm_is_singular_not_nan():
+    assert planarik.manipulability([1e200, 1e200], [0.0, 0.0]) == 0.0
+
+
+def test_a_link_at_dbl_max_keeps_the_base_and_the_first_joint():
+    points = planarik.forward_kinematics([3e-3, 1.7976931348623157e308], [5.0, 0.0])
+    assert (points[0] == 0.0).all()
+    # In internal units (reach scaled to about 1) the short link is subnormal, 3e-311, where a
+    # double keeps only about 13 digits.
+    np.testing.assert_allclose(points[1], [3e-3 * np.cos(5.0), 3e-3 * np.sin(5.0)], rtol=1e-12)
+    assert points[2, 0] == pytest.approx(1.7976931348623157e308, rel=1e-15)

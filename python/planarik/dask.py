@@ -1,0 +1,454 @@
+"""planarik on dask arrays: :func:`solve_batch`, :func:`plan_batch` and :func:`manipulability`
+for data sets larger than one machine (needs ``planarik[dask]``).
+
+Each takes dask arrays chunked by rows (any other array is wrapped in one) and returns the same
+NamedTuples as the in-process functions (:class:`planarik.SolveBatchResult`,
+:class:`planarik.PlanBatchResult`), holding lazy dask arrays chunked like the input rows. Nothing
+is solved until they are computed; then every chunk is one task that calls planarik's in-process
+function on that chunk, with the GIL released for the whole chunk, so the results are bitwise
+equal to one call on the whole array (every row is solved on its own; the thread count never
+changes a result).
+
+- **Threads per task.** ``threads=1`` (the default) runs each task on one thread: the right
+  setting when the scheduler runs one task per core (a ``distributed`` worker with
+  ``nthreads`` slots runs ``nthreads`` tasks at once). ``threads=k`` or ``None`` (all cores)
+  lets each task use more: for workers with one slot and several cores each.
+- **Shared or per-row.** Seeds (start poses) are ``(n,)``, shared by every row, or ``(B, n)``
+  chunked by rows exactly like the targets (paths). Columns (and a path's points) are always
+  one chunk: an array chunked across them is rechunked to that, which is cheap; rows chunked
+  differently from the targets are refused, not rechunked (that could move the whole array).
+- **Checked when the graph is built.** Shapes, dtypes, options, ``threads`` and mismatched
+  chunking raise the same exceptions as the in-process API, with the same messages (chunking:
+  a :class:`planarik.ShapeError` of its own), before any task exists. Values (NaN, a target out
+  of reach under ``unreachable="raise"``) are found when the chunk is computed, and named by
+  their index in the whole array; with several bad entries, which one is reported first may
+  differ from the in-process call.
+- **Compute the fields together.** ``dask.compute(*result)`` or one ``dask.array.store`` of all
+  of them runs each chunk's task once; computing one field and then another solves twice.
+
+Example, on a ``distributed`` cluster::
+
+    import dask, dask.array as da, numpy as np, planarik, planarik.dask
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1) as cluster, Client(cluster):
+        targets = da.random.default_rng(0).uniform(-15, 15, (10**7, 2), chunks=(10**6, 2))
+        q0 = np.radians([150, 90, 80, 60, 40])
+        result = planarik.dask.solve_batch([4, 3.5, 3, 2.5, 2], q0, targets)
+        link_angles, status = dask.compute(*result)
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import operator
+import re
+from typing import Any
+
+import numpy as np
+
+import planarik
+
+from ._convert import as_float_array
+from .batch import PlanBatchResult, SolveBatchResult
+from .errors import PlanarikError, ShapeError, UnreachableTargetError
+
+__all__ = ["manipulability", "plan_batch", "solve_batch"]
+
+
+def _dask():
+    try:
+        import dask.array as da
+        from dask.base import tokenize
+        from dask.highlevelgraph import HighLevelGraph
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError("planarik.dask needs dask: pip install 'planarik[dask]'") from exc
+    return da, tokenize, HighLevelGraph
+
+
+def solve_batch(
+    lengths: Any,
+    seeds: Any,
+    targets: Any,
+    *,
+    unreachable: str = "nan",
+    threads: int | None = 1,
+    **options: Any,
+) -> SolveBatchResult:
+    """:func:`planarik.solve_batch` on dask arrays, chunk by chunk.
+
+    Parameters
+    ----------
+    lengths : (n,) float64
+        Link lengths.
+    seeds : (n,) or (B, n)
+        Seed link angles: one for all (an array of any kind), or one per target, chunked by
+        rows like ``targets``.
+    targets : (B, 2) dask array (or anything numpy reads, as one chunk)
+        End-effector targets, chunked by rows.
+    unreachable : {"nan", "clamp", "raise"}
+        As in :func:`planarik.solve_batch`.
+    threads : int or None
+        Threads per task (default 1; see the module's notes).
+    **options
+        Any other keyword of :func:`planarik.solve_batch`, passed to every task.
+
+    Returns
+    -------
+    SolveBatchResult
+        ``link_angles`` (B, n) float64 and ``status`` (B,) uint8: lazy dask arrays chunked like
+        the targets' rows.
+    """
+    da, tokenize, _ = _dask()
+    n = _n(lengths)
+    kwargs = {"unreachable": unreachable, "threads": threads, **options}
+    seeds, seeds_shape = _prepared("seeds", seeds)
+    targets, targets_shape = _prepared("targets", targets)
+    planarik.solve_batch(lengths, _probe(seeds, (n,)), _probe(targets, (0, 2)), **kwargs)
+    if len(targets_shape) != 2 or targets_shape[1] != 2:
+        raise ShapeError(f"targets: expected shape (B, 2), got {_format(targets_shape)}")
+    per_row = _rows_of("seeds", seeds_shape, n, targets_shape[0], "targets", targets_shape)
+    targets, seeds = _aligned(da, ("targets", targets, True), ("seeds", seeds, per_row))
+    rows = targets.chunks[0]
+    name = "planarik-solve_batch-" + tokenize(lengths, seeds, targets, kwargs)
+    task = functools.partial(_solve_block, lengths=lengths, kwargs=kwargs)
+    q, status = _graph(
+        name,
+        task,
+        rows,
+        [targets, seeds],
+        [(f"{name}-link_angles", (n,), np.float64), (f"{name}-status", (), np.uint8)],
+    )
+    return SolveBatchResult(q, status)
+
+
+def plan_batch(
+    lengths: Any,
+    q0: Any,
+    paths: Any,
+    *,
+    seeding: str = "initial",
+    unreachable: str = "nan",
+    threads: int | None = 1,
+    **options: Any,
+) -> PlanBatchResult:
+    """:func:`planarik.plan_batch` on dask arrays, chunk by chunk.
+
+    Parameters
+    ----------
+    lengths : (n,) float64
+        Link lengths.
+    q0 : (n,) or (B, n)
+        Initial link angles: shared, or one per path chunked by rows like ``paths``.
+    paths : (M, 2) or (B, M, 2)
+        One path for every ``q0`` (then ``q0`` gives the rows), or one per row, chunked by rows;
+        the M points of a path are always one chunk.
+    seeding, unreachable
+        As in :func:`planarik.plan_batch`.
+    threads : int or None
+        Threads per task (default 1; see the module's notes).
+    **options
+        Any other keyword of :func:`planarik.plan_batch`, passed to every task.
+
+    Returns
+    -------
+    PlanBatchResult
+        ``link_angles`` (B, M, n), ``manipulability`` (B, M), ``status`` (B, M): lazy dask
+        arrays chunked by rows (B = 1 when both inputs are shared, as in-process).
+    """
+    da, tokenize, _ = _dask()
+    n = _n(lengths)
+    kwargs = {"seeding": seeding, "unreachable": unreachable, "threads": threads, **options}
+    q0, q0_shape = _prepared("q0", q0)
+    paths, paths_shape = _prepared("paths", paths)
+    probe_paths = _probe(paths, (0, 2, 2) if len(paths_shape) == 3 else (2, 2))
+    planarik.plan_batch(lengths, _probe(q0, (n,)), probe_paths, **kwargs)
+    if len(paths_shape) not in (2, 3) or paths_shape[-1] != 2:
+        raise ShapeError(f"paths: expected shape (M, 2) or (B, M, 2), got {_format(paths_shape)}")
+    points = paths_shape[-2]
+    paths_rows = paths_shape[0] if len(paths_shape) == 3 else None
+    if q0_shape == (n,):
+        q0_rows = None
+    elif len(q0_shape) == 2 and q0_shape[1] == n:
+        q0_rows = q0_shape[0]
+    else:
+        raise ShapeError(f"q0: expected shape ({n},) or (B, {n}), got {_format(q0_shape)}")
+    if q0_rows is not None and paths_rows is not None and q0_rows != paths_rows:
+        raise ShapeError(
+            f"q0: expected shape ({n},) or ({paths_rows}, {n}) to match paths "
+            f"{_format(paths_shape)}, got {_format(q0_shape)}"
+        )
+    paths, q0 = _aligned(
+        da, ("paths", paths, paths_rows is not None), ("q0", q0, q0_rows is not None)
+    )
+    if paths_rows is not None:
+        rows = paths.chunks[0]
+    elif q0_rows is not None:
+        rows = q0.chunks[0]
+    else:  # one path from one pose: B = 1, as in-process, in one task
+        rows = (1,)
+    name = "planarik-plan_batch-" + tokenize(lengths, q0, paths, kwargs)
+    task = functools.partial(_plan_block, lengths=lengths, kwargs=kwargs)
+    q, m, status = _graph(
+        name,
+        task,
+        rows,
+        [paths, q0],
+        [
+            (f"{name}-link_angles", (points, n), np.float64),
+            (f"{name}-manipulability", (points,), np.float64),
+            (f"{name}-status", (points,), np.uint8),
+        ],
+    )
+    return PlanBatchResult(q, m, status)
+
+
+def manipulability(
+    lengths: Any, q: Any, *, wrt: str = "link", threads: int | None = 1, **options: Any
+) -> Any:
+    """:func:`planarik.manipulability` on a dask array ``q`` (..., n), chunk by chunk.
+
+    The leading axes may be chunked any way; the last (the links) is one chunk. Returns a lazy
+    dask array of shape ``q.shape[:-1]``, chunked like ``q``'s leading axes.
+    """
+    da, _, _ = _dask()
+    n = _n(lengths)
+    kwargs = {"wrt": wrt, "threads": threads, **options}
+    q, shape = _prepared("q", q)
+    planarik.manipulability(lengths, _probe(q, (0, n) if len(shape) > 1 else (n,)), **kwargs)
+    if len(shape) == 0 or shape[-1] != n:
+        raise ShapeError(f"q: expected shape (..., {n}), got {_format(shape)}")
+    q = _as_dask(da, q)
+    _known("q", q)
+    q = q.rechunk({q.ndim - 1: -1})
+    leading = q.ndim - 1
+    return da.map_blocks(
+        functools.partial(_manipulability_block, lengths=lengths, kwargs=kwargs),
+        q,
+        drop_axis=leading,
+        dtype=np.float64,
+        meta=np.empty((0,) * leading, dtype=np.float64),
+    )
+
+
+# --- checks at graph-building time ------------------------------------------------------------
+
+
+def _n(lengths: Any) -> int:
+    """The number of links, if ``lengths`` looks like a list of them (else the probe call
+    raises the in-process error about ``lengths``)."""
+    shape = np.shape(lengths)
+    return int(shape[0]) if len(shape) == 1 and shape[0] >= 2 else 2
+
+
+def _prepared(name: str, x: Any) -> tuple[Any, tuple]:
+    """``x`` as a dask or numpy array (lists converted as the in-process API converts them),
+    and its shape; an input that conversion refuses is kept as it is, for the probe call to
+    refuse with the in-process message."""
+    if _is_dask(x) or isinstance(x, np.ndarray):
+        return x, tuple(x.shape)
+    try:
+        array = as_float_array(name, x)
+    except PlanarikError:
+        return x, ()
+    return array, array.shape
+
+
+def _probe(x: Any, shape: tuple) -> Any:
+    """A stand-in for ``x`` of a valid ``shape`` with ``x``'s dtype and array type (masked
+    arrays stay masked), for a call of the in-process function that checks everything but the
+    shapes and the values, with its own messages and in its own order."""
+    if _is_dask(x):
+        from dask.array.utils import meta_from_array
+
+        return np.zeros_like(meta_from_array(x, ndim=x.ndim), shape=shape)
+    if isinstance(x, np.ndarray):
+        return np.zeros_like(x, shape=shape)
+    return x  # refused by the conversion, before any shape is looked at
+
+
+def _rows_of(name, shape, n, batch, other, other_shape) -> bool:
+    """Whether ``name`` (shape ``(n,)`` or ``(B, n)``) is one row per batch row; the core's
+    message when it is neither."""
+    if shape == (n,):
+        return False
+    if len(shape) == 2 and shape[1] == n:
+        if shape[0] != batch:
+            raise ShapeError(
+                f"{name}: expected shape ({n},) or ({batch}, {n}) to match {other} "
+                f"{_format(other_shape)}, got {_format(shape)}"
+            )
+        return True
+    raise ShapeError(f"{name}: expected shape ({n},) or (B, {n}), got {_format(shape)}")
+
+
+def _format(shape: tuple) -> str:
+    """A shape as the core prints it: ``(3,)``, ``(3, 4)``, ``()``."""
+    if len(shape) == 1:
+        return f"({shape[0]},)"
+    return "(" + ", ".join(str(s) for s in shape) + ")"
+
+
+def _is_dask(x: Any) -> bool:
+    return hasattr(x, "dask") and hasattr(x, "chunks") and hasattr(x, "__dask_graph__")
+
+
+def _as_dask(da, x: Any, rows: tuple | None = None):
+    """``x`` as a dask array; a numpy input is chunked by ``rows`` (or one chunk)."""
+    if _is_dask(x):
+        return x
+    array = np.asarray(x)
+    chunks = (rows,) + tuple((s,) for s in array.shape[1:]) if rows is not None else -1
+    return da.from_array(array, chunks=chunks)
+
+
+def _known(name: str, x) -> None:
+    if any(np.isnan(c) for axis in x.chunks for c in axis):
+        raise ShapeError(
+            f"{name}: its chunk sizes are unknown (NaN); call {name}.compute_chunk_sizes() first"
+        )
+
+
+def _aligned(da, *inputs):
+    """The inputs as dask arrays, whole along every axis but the rows, their row chunks equal.
+
+    ``inputs``: ``(name, array, per_row)``; an array shared by all rows is one chunk.
+    """
+    per_row = [(name, x) for name, x, rowwise in inputs if rowwise]
+    leader = next(((name, x) for name, x in per_row if _is_dask(x)), None)
+    rows = None
+    if leader is not None:
+        _known(leader[0], leader[1])
+        rows = leader[1].chunks[0]
+    out = []
+    for name, x, rowwise in inputs:
+        x = _as_dask(da, x, rows if rowwise else None)
+        _known(name, x)
+        if rowwise:
+            x = x.rechunk({axis: -1 for axis in range(1, x.ndim)})
+            if rows is None:
+                rows = x.chunks[0]
+            elif x.chunks[0] != rows:
+                raise ShapeError(
+                    f"{name}: row chunks {_chunks(x.chunks[0])} differ from {leader[0]}'s "
+                    f"{_chunks(rows)}; rechunk one like the other, e.g. "
+                    f"{name}.rechunk({{0: {leader[0]}.chunks[0]}})"
+                )
+        else:
+            x = x.rechunk(-1)
+        out.append(x)
+    return out
+
+
+def _chunks(rows: tuple) -> str:
+    text = ", ".join(str(r) for r in rows[:4])
+    return f"({text}{', ...' if len(rows) > 4 else ''}; {len(rows)} chunks)"
+
+
+# --- the graph ------------------------------------------------------------------------------------
+
+
+def _graph(name, task, rows, inputs, outputs):
+    """One task per row chunk, ``task(offset, *blocks)`` returning a tuple, and one dask array
+    per element of that tuple: ``outputs`` = ``(name, trailing shape, dtype)``."""
+    da, _, HighLevelGraph = _dask()
+    offsets = np.concatenate([[0], np.cumsum(rows)[:-1]]).astype(int).tolist()
+    layer = {}
+    for i, offset in enumerate(offsets):
+        blocks = [_block_key(x, i) for x in inputs]
+        layer[(name, i)] = (task, offset, *blocks)
+    graph = HighLevelGraph.from_collections(name, layer, dependencies=inputs)
+    arrays = []
+    for k, (out, trailing, dtype) in enumerate(outputs):
+        zeros = (0,) * len(trailing)
+        out_layer = {(out, i, *zeros): (operator.getitem, (name, i), k) for i in range(len(rows))}
+        layers = dict(graph.layers)
+        layers[out] = out_layer
+        dependencies = dict(graph.dependencies)
+        dependencies[out] = {name}
+        arrays.append(
+            da.Array(
+                HighLevelGraph(layers, dependencies),
+                out,
+                chunks=(rows, *((s,) for s in trailing)),
+                dtype=dtype,
+                meta=np.empty((0,) * (1 + len(trailing)), dtype=dtype),
+            )
+        )
+    return arrays
+
+
+def _block_key(x, i: int) -> tuple:
+    """The key of row block ``i`` of ``x``, or of its one block if it is shared."""
+    return (x.name, i if x.numblocks[0] > 1 else 0, *((0,) * (x.ndim - 1)))
+
+
+# --- the tasks ------------------------------------------------------------------------------------
+
+
+def _solve_block(offset, targets, seeds, *, lengths, kwargs):
+    targets, seeds = _aligned_memory(targets), _aligned_memory(seeds)
+    try:
+        q, status = planarik.solve_batch(lengths, seeds, targets, **kwargs)
+    except PlanarikError as exc:
+        rowwise = {"targets"} | ({"seeds"} if np.ndim(seeds) == 2 else set())
+        raise _shifted(exc, offset, rowwise) from None
+    return q, status
+
+
+def _plan_block(offset, paths, q0, *, lengths, kwargs):
+    paths, q0 = _aligned_memory(paths), _aligned_memory(q0)
+    try:
+        result = planarik.plan_batch(lengths, q0, paths, **kwargs)
+    except PlanarikError as exc:
+        rowwise = ({"q0"} if np.ndim(q0) == 2 else set()) | (
+            {"paths"} if np.ndim(paths) == 3 else set()
+        )
+        raise _shifted(exc, offset, rowwise) from None
+    return tuple(result)
+
+
+def _manipulability_block(q, *, lengths, kwargs, block_info=None):
+    q = _aligned_memory(q)
+    try:
+        return planarik.manipulability(lengths, q, **kwargs)
+    except PlanarikError as exc:
+        starts = [lo for lo, _ in block_info[0]["array-location"]] if block_info else []
+        raise _shifted(exc, starts, {"q"}) from None
+
+
+def _aligned_memory(block: Any) -> Any:
+    """``block``, copied if its memory is not aligned for its dtype.
+
+    distributed deserialises small arrays at any byte offset of a message, and planarik's core
+    refuses a float64 array that is not 8-byte aligned (the in-process conversion passes it
+    through as it is); a copy has the same values, so the results are the same bits.
+    """
+    if isinstance(block, np.ndarray) and not block.flags.aligned:
+        return np.array(block, order="C")
+    return block
+
+
+_ENTRY = re.compile(r"^(?P<arg>\w+): entry \[(?P<index>[0-9, ]+)\]")
+
+
+def _shifted(exc: PlanarikError, offset, rowwise: set) -> PlanarikError:
+    """``exc`` with the entry it names counted in the whole array instead of the chunk.
+
+    ``offset``: the chunk's first row, or (manipulability) the start along each axis.
+    """
+    message = str(exc)
+    match = _ENTRY.match(message)
+    if match is None or match["arg"] not in rowwise:
+        return exc
+    index = [int(i) for i in match["index"].split(",")]
+    starts = offset if isinstance(offset, list) else [offset]
+    for axis, start in enumerate(starts[: len(index)]):
+        index[axis] += int(start)
+    text = f"[{', '.join(str(i) for i in index)}]"
+    shifted = copy.copy(exc)
+    shifted.args = (f"{match['arg']}: entry {text}" + message[match.end() :],)
+    if isinstance(shifted, UnreachableTargetError) and shifted.index is not None:
+        shifted.index = text
+    return shifted

@@ -331,8 +331,8 @@ def _aligned(da, *inputs):
                 rows = x.chunks[0]
             elif x.chunks[0] != rows:
                 raise ShapeError(
-                    f"{name}: row chunks {_chunks(x.chunks[0])} differ from {leader[0]}'s "
-                    f"{_chunks(rows)}; rechunk one like the other, e.g. "
+                    f"{name}: its row chunks {_chunks(x.chunks[0])} differ from those of "
+                    f"{leader[0]} {_chunks(rows)}; rechunk one like the other, e.g. "
                     f"{name}.rechunk({{0: {leader[0]}.chunks[0]}})"
                 )
         else:
@@ -389,6 +389,7 @@ def _block_key(x, i: int) -> tuple:
 
 def _solve_block(offset, targets, seeds, *, lengths, kwargs):
     targets, seeds = _aligned_memory(targets), _aligned_memory(seeds)
+    lengths, kwargs = _aligned_memory(lengths), _aligned_options(kwargs)
     try:
         q, status = planarik.solve_batch(lengths, seeds, targets, **kwargs)
     except PlanarikError as exc:
@@ -399,6 +400,7 @@ def _solve_block(offset, targets, seeds, *, lengths, kwargs):
 
 def _plan_block(offset, paths, q0, *, lengths, kwargs):
     paths, q0 = _aligned_memory(paths), _aligned_memory(q0)
+    lengths, kwargs = _aligned_memory(lengths), _aligned_options(kwargs)
     try:
         result = planarik.plan_batch(lengths, q0, paths, **kwargs)
     except PlanarikError as exc:
@@ -411,6 +413,7 @@ def _plan_block(offset, paths, q0, *, lengths, kwargs):
 
 def _manipulability_block(q, *, lengths, kwargs, block_info=None):
     q = _aligned_memory(q)
+    lengths, kwargs = _aligned_memory(lengths), _aligned_options(kwargs)
     try:
         return planarik.manipulability(lengths, q, **kwargs)
     except PlanarikError as exc:
@@ -421,13 +424,18 @@ def _manipulability_block(q, *, lengths, kwargs, block_info=None):
 def _aligned_memory(block: Any) -> Any:
     """``block``, copied if its memory is not aligned for its dtype.
 
-    distributed deserialises small arrays at any byte offset of a message, and planarik's core
-    refuses a float64 array that is not 8-byte aligned (the in-process conversion passes it
-    through as it is); a copy has the same values, so the results are the same bits.
+    distributed deserialises small arrays (the task's constants, blocks sent between workers)
+    at any byte offset of a message, and planarik's core refuses a float64 array that is not
+    8-byte aligned (the in-process conversion passes it through as it is); a copy has the same
+    values, so the results are the same bits.
     """
     if isinstance(block, np.ndarray) and not block.flags.aligned:
         return np.array(block, order="C")
     return block
+
+
+def _aligned_options(kwargs: dict) -> dict:
+    return {key: _aligned_memory(value) for key, value in kwargs.items()}
 
 
 _ENTRY = re.compile(r"^(?P<arg>\w+): entry \[(?P<index>[0-9, ]+)\]")

@@ -1,0 +1,330 @@
+"""planarik.dask on a real distributed cluster (2 worker processes on loopback, started here):
+bitwise equal to the in-process API, lazy, and refusing bad input at graph-building time with
+the in-process messages."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import planarik
+
+da = pytest.importorskip("dask.array")
+dask = pytest.importorskip("dask")
+distributed = pytest.importorskip("distributed")
+pytest.importorskip("zarr")
+
+import planarik.dask as pdask  # noqa: E402
+
+LENGTHS = np.array([4.0, 3.5, 3.0, 2.5, 2.0])
+Q0 = np.radians([150.0, 90.0, 80.0, 60.0, 40.0])
+ROOT = Path(__file__).resolve().parents[1]
+RNG = np.random.default_rng(1234)
+B = 20_011  # not a multiple of the chunks
+TARGETS = RNG.uniform(-16.0, 16.0, (B, 2))  # about 30% out of reach
+SEEDS = RNG.uniform(-np.pi, np.pi, (B, 5))
+CHUNKS = (3000, 7000, 5011, 5000)  # uneven rows
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+    )
+    client = distributed.Client(cluster)
+    try:
+        yield client
+    finally:
+        client.close()
+        cluster.close()
+
+
+def chunked(array, rows=CHUNKS):
+    return da.from_array(array, chunks=(rows, *array.shape[1:]))
+
+
+def same_bits(lazy, eager):
+    assert all(isinstance(a, da.Array) for a in lazy)
+    computed = dask.compute(*lazy)
+    assert len(computed) == len(eager)
+    for got, want in zip(computed, eager):
+        assert got.dtype == want.dtype and got.shape == want.shape
+        assert got.tobytes() == want.tobytes()
+
+
+def test_the_cluster_has_two_worker_processes(client):
+    pids = client.run(os.getpid)
+    assert len(pids) == 2 and os.getpid() not in pids.values()
+    assert all(address.startswith("tcp://127.0.0.1:") for address in pids)
+
+
+@pytest.mark.parametrize("seeds", ["shared", "chunked", "numpy rows"])
+@pytest.mark.parametrize("unreachable", ["nan", "clamp"])
+def test_solve_batch_is_bitwise_the_in_process_result(client, seeds, unreachable):
+    given = {"shared": Q0, "chunked": chunked(SEEDS), "numpy rows": SEEDS}[seeds]
+    eager = planarik.solve_batch(
+        LENGTHS, Q0 if seeds == "shared" else SEEDS, TARGETS, unreachable=unreachable
+    )
+    with distributed.get_task_stream(client) as stream:
+        lazy = pdask.solve_batch(LENGTHS, given, chunked(TARGETS), unreachable=unreachable)
+        assert isinstance(lazy, planarik.SolveBatchResult)
+        assert lazy.link_angles.chunks == (CHUNKS, (5,)) and lazy.status.chunks == (CHUNKS,)
+        same_bits(lazy, eager)
+    workers = {task["worker"] for task in stream.data}
+    assert workers and workers <= set(client.scheduler_info()["workers"])
+    solve = lazy.status.name.removesuffix("-status")  # the one task per chunk, and its outputs
+    solves = [t["key"] for t in stream.data if t["key"][0] == solve]
+    assert sorted(k[1] for k in solves) == list(range(len(CHUNKS)))  # a task per chunk, once
+
+
+def test_other_dtypes_and_column_chunks_convert_as_in_process(client):
+    targets = TARGETS.astype(np.float32)
+    eager = planarik.solve_batch(LENGTHS, Q0, targets)
+    lazy = pdask.solve_batch(LENGTHS, Q0, da.from_array(targets, chunks=(4000, 1)))
+    same_bits(lazy, eager)
+
+
+def test_threads_per_task_change_nothing(client):
+    eager = planarik.solve_batch(LENGTHS, SEEDS, TARGETS)
+    for threads in (1, 2, None):
+        same_bits(
+            pdask.solve_batch(LENGTHS, chunked(SEEDS), chunked(TARGETS), threads=threads), eager
+        )
+
+
+@pytest.mark.parametrize("seeding", ["initial", "previous"])
+def test_plan_batch_is_bitwise_the_in_process_result(client, seeding):
+    paths = RNG.uniform(-12.0, 12.0, (301, 9, 2))
+    q0 = RNG.uniform(-np.pi, np.pi, (301, 5))
+    rows = (100, 150, 51)
+    cases = [
+        (Q0, paths, Q0, chunked(paths, rows)),  # shared pose, a path per row
+        (q0, paths[0], chunked(q0, rows), paths[0]),  # a pose per row, one shared path
+        (q0, paths, chunked(q0, rows), chunked(paths, rows)),  # both per row
+        (Q0, paths[0], Q0, paths[0]),  # one of each: B = 1
+    ]
+    for eager_q0, eager_paths, lazy_q0, lazy_paths in cases:
+        eager = planarik.plan_batch(LENGTHS, eager_q0, eager_paths, seeding=seeding)
+        lazy = pdask.plan_batch(LENGTHS, lazy_q0, lazy_paths, seeding=seeding)
+        assert isinstance(lazy, planarik.PlanBatchResult)
+        same_bits(lazy, eager)
+
+
+def test_manipulability_is_bitwise_the_in_process_result(client):
+    q = RNG.uniform(-np.pi, np.pi, (60, 70, 5))
+    for wrt in ("link", "joint"):
+        eager = planarik.manipulability(LENGTHS, q, wrt=wrt)
+        lazy = pdask.manipulability(LENGTHS, da.from_array(q, chunks=(25, 30, 2)), wrt=wrt)
+        assert lazy.chunks == ((25, 25, 10), (30, 30, 10))
+        same_bits((lazy,), (eager,))
+    one = pdask.manipulability(LENGTHS, Q0)
+    assert one.shape == () and one.compute() == planarik.manipulability(LENGTHS, Q0)
+
+
+def _never(shape):
+    raise AssertionError(f"computed while the graph was being built ({shape})")
+
+
+def test_nothing_is_computed_until_asked(client):
+    boom = dask.delayed(_never)
+    targets = da.concatenate(
+        [da.from_delayed(boom((1000, 2)), (1000, 2), dtype=np.float64) for _ in range(3)]
+    )
+    seeds = da.from_delayed(boom((3000, 5)), (3000, 5), dtype=np.float64).rechunk((1000, 5))
+    result = pdask.solve_batch(LENGTHS, seeds, targets)  # builds the graph only
+    plans = pdask.plan_batch(LENGTHS, seeds, targets[:, None, :])
+    m = pdask.manipulability(LENGTHS, seeds)
+    assert result.link_angles.shape == (3000, 5) and plans.status.shape == (3000, 1)
+    assert m.shape == (3000,)
+    with pytest.raises(AssertionError, match="computed while the graph was being built"):
+        result.status.compute()
+
+
+# --- bad input: at graph-building time, with the in-process messages --------------------------
+
+
+def _error(call):
+    try:
+        call()
+    except Exception as exc:  # noqa: BLE001 - comparing whatever comes out
+        return type(exc), str(exc)
+    return None
+
+
+def _same_error(eager, lazy):
+    expected, got = _error(eager), _error(lazy)
+    assert expected is not None and issubclass(expected[0], planarik.PlanarikError)
+    assert got == expected
+
+
+def _lazy(array):
+    array = np.asarray(array)
+    return da.from_array(array, chunks=max(1, len(array) // 3)) if array.ndim >= 1 else array
+
+
+SOLVE_CASES = {
+    "targets (B, 3)": (LENGTHS, Q0, TARGETS[:, [0, 1, 0]], {}),
+    "targets (B,)": (LENGTHS, Q0, TARGETS[:, 0], {}),
+    "seeds (4,)": (LENGTHS, Q0[:4], TARGETS, {}),
+    "seeds rows": (LENGTHS, SEEDS[:-1], TARGETS, {}),
+    "seeds (B, 5, 1)": (LENGTHS, SEEDS[:, :, None], TARGETS, {}),
+    "seeds strings": (LENGTHS, np.array(["a"] * 5), TARGETS, {}),
+    "targets objects": (LENGTHS, Q0, TARGETS.astype(object), {}),
+    "targets bool": (LENGTHS, Q0, TARGETS > 0, {}),
+    "unknown policy": (LENGTHS, Q0, TARGETS, {"unreachable": "ignore"}),
+    "threads 0": (LENGTHS, Q0, TARGETS, {"threads": 0}),
+    "threads 1.5": (LENGTHS, Q0, TARGETS, {"threads": 1.5}),
+    "bad length": ([4.0, -1.0, 2.0], Q0[:3], TARGETS, {}),
+    "one link": ([4.0], Q0[:1], TARGETS, {}),
+    "bad starts": (LENGTHS, Q0, TARGETS, {"starts": 0}),
+}
+
+
+@pytest.mark.parametrize("case", list(SOLVE_CASES))
+def test_solve_batch_refuses_what_the_in_process_call_refuses(case):
+    lengths, seeds, targets, options = SOLVE_CASES[case]
+    _same_error(
+        lambda: planarik.solve_batch(lengths, seeds, targets, **{"threads": 1, **options}),
+        lambda: pdask.solve_batch(lengths, _lazy(seeds), _lazy(targets), **options),
+    )
+
+
+def test_masked_inputs_are_refused_as_in_process():
+    seeds = np.ma.masked_array(Q0, mask=[0, 1, 0, 0, 0])
+    _same_error(
+        lambda: planarik.solve_batch(LENGTHS, seeds, TARGETS),
+        lambda: pdask.solve_batch(LENGTHS, seeds, _lazy(TARGETS)),
+    )
+
+
+PATHS = RNG.uniform(-12.0, 12.0, (30, 6, 2))
+PLAN_CASES = {
+    "paths (B, M, 3)": (Q0, PATHS[..., [0, 1, 0]], {}),
+    "paths (M,)": (Q0, PATHS[0, :, 0], {}),
+    "q0 (6,)": (np.zeros(6), PATHS, {}),
+    "q0 rows": (np.zeros((29, 5)), PATHS, {}),
+    "seeding": (Q0, PATHS, {"seeding": "next"}),
+    "unreachable": (Q0, PATHS, {"unreachable": 3}),
+}
+
+
+@pytest.mark.parametrize("case", list(PLAN_CASES))
+def test_plan_batch_refuses_what_the_in_process_call_refuses(case):
+    q0, paths, options = PLAN_CASES[case]
+    _same_error(
+        lambda: planarik.plan_batch(LENGTHS, q0, paths, **options),
+        lambda: pdask.plan_batch(LENGTHS, _lazy(q0), _lazy(paths), **options),
+    )
+
+
+@pytest.mark.parametrize(
+    ("q", "options"),
+    [(np.zeros((10, 4)), {}), (np.zeros(()), {}), (np.zeros((10, 5)), {"wrt": "theta"})],
+)
+def test_manipulability_refuses_what_the_in_process_call_refuses(q, options):
+    _same_error(
+        lambda: planarik.manipulability(LENGTHS, q, **options),
+        lambda: pdask.manipulability(LENGTHS, _lazy(q), **options),
+    )
+
+
+def test_mismatched_and_unknown_chunks_are_refused():
+    with pytest.raises(
+        planarik.ShapeError,
+        match=r"seeds: its row chunks \(5000, 5000, 5000, 5000, \.\.\.; 5 chunks\) differ from "
+        r"those of targets \(3000, 7000, 5011, 5000; 4 chunks\); rechunk one like the other",
+    ):
+        pdask.solve_batch(LENGTHS, da.from_array(SEEDS, chunks=5000), chunked(TARGETS))
+    with pytest.raises(
+        planarik.ShapeError, match=r"q0: its row chunks .* differ from those of paths"
+    ):
+        pdask.plan_batch(
+            LENGTHS, da.from_array(SEEDS[:30], chunks=10), da.from_array(PATHS, chunks=15)
+        )
+    unknown = chunked(TARGETS)[chunked(TARGETS)[:, 0] > 0]
+    with pytest.raises(planarik.ShapeError, match=r"targets: its chunk sizes are unknown"):
+        pdask.solve_batch(LENGTHS, Q0, unknown)
+
+
+# --- bad values: when computed, named by their index in the whole array -----------------------
+
+
+def test_a_nan_is_named_by_its_index_in_the_whole_array(client):
+    targets = TARGETS.copy()
+    targets[12_345, 1] = np.nan  # in the third chunk
+    _same_error(
+        lambda: planarik.solve_batch(LENGTHS, Q0, targets),
+        lambda: pdask.solve_batch(LENGTHS, Q0, chunked(targets)).status.compute(),
+    )
+    seeds = SEEDS.copy()
+    seeds[19_000, 3] = np.inf
+    _same_error(
+        lambda: planarik.solve_batch(LENGTHS, seeds, TARGETS),
+        lambda: pdask.solve_batch(LENGTHS, chunked(seeds), chunked(TARGETS)).status.compute(),
+    )
+    q = RNG.uniform(-1, 1, (40, 50, 5))
+    q[33, 41, 2] = np.nan
+    _same_error(
+        lambda: planarik.manipulability(LENGTHS, q),
+        lambda: pdask.manipulability(LENGTHS, da.from_array(q, chunks=(15, 20, 5))).compute(),
+    )
+
+
+def test_unreachable_under_raise_carries_the_whole_arrays_index(client):
+    targets = RNG.uniform(-5.0, 5.0, (B, 2))
+    targets[17_777] = [30.0, 0.0]
+    with pytest.raises(planarik.UnreachableTargetError) as eager:
+        planarik.solve_batch(LENGTHS, Q0, targets, unreachable="raise")
+    with pytest.raises(planarik.UnreachableTargetError) as lazy:
+        pdask.solve_batch(LENGTHS, Q0, chunked(targets), unreachable="raise").status.compute()
+    assert str(lazy.value) == str(eager.value)
+    assert lazy.value.index == eager.value.index == "[17777]"
+    assert (lazy.value.distance, lazy.value.outer) == (eager.value.distance, eager.value.outer)
+
+
+# --- the example ------------------------------------------------------------------------------
+
+
+def test_the_1e8_example_at_a_small_size(client, tmp_path):
+    address = client.scheduler_info()["address"]
+    run = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "examples" / "dask_1e8.py"),
+            "--count",
+            "50000",
+            "--chunk",
+            "7000",
+            "--scheduler",
+            address,
+            "--dir",
+            str(tmp_path),
+            "--keep",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert "| 100% Completed |" in run.stdout
+    zarr = pytest.importorskip("zarr")
+    targets = np.load(tmp_path / "targets.npy")
+    assert targets.shape == (50_000, 2)
+    eager = planarik.solve_batch(LENGTHS, Q0, targets)
+    store = zarr.open_group(str(tmp_path / "result.zarr"), mode="r")
+    assert store["link_angles"].chunks == (7000, 5)
+    assert store["link_angles"][:].tobytes() == eager.link_angles.tobytes()
+    assert store["status"][:].tobytes() == eager.status.tobytes()
+    counts = np.bincount(eager.status, minlength=3)
+    assert (
+        f"solved {counts[0]}, clamped {counts[1]}, unreachable {counts[2]} of 50000" in run.stdout
+    )

@@ -27,6 +27,8 @@ pub struct Chain {
     longest: Vec<usize>,
     /// User units per internal unit.
     scale: f64,
+    /// `1 / scale`, exact (a power of two): a multiplication is cheaper than a division.
+    inverse_scale: f64,
 }
 
 impl Chain {
@@ -75,6 +77,7 @@ impl Chain {
             inner,
             longest,
             scale,
+            inverse_scale: 1.0 / scale,
         })
     }
 
@@ -86,7 +89,7 @@ impl Chain {
     /// A user point in internal units.
     #[inline]
     pub fn internal(&self, p: Vec2) -> Vec2 {
-        p / self.scale
+        p * self.inverse_scale
     }
 
     /// The workspace annulus `(r_n, R_n)` in user units.

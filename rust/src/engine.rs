@@ -194,6 +194,29 @@ pub(crate) struct Independent<'a> {
     pub clamp: bool,
 }
 
+impl Independent<'_> {
+    /// `(path, point)` of the rows a lane group starting at row `start` reads (past `end`, the
+    /// last row again): one division for the group, not one per lane, since integer divisions
+    /// cost as much as a link of the sweep.
+    #[inline(always)]
+    fn path_points<const W: usize>(&self, start: usize, end: usize) -> [(usize, usize); W] {
+        let points = self.points;
+        let (mut b, mut point) = (start / points, start % points);
+        let mut row = start;
+        std::array::from_fn(|_| {
+            let here = (b, point);
+            if row + 1 < end {
+                row += 1;
+                point += 1;
+                if point == points {
+                    (b, point) = (b + 1, 0);
+                }
+            }
+            here
+        })
+    }
+}
+
 impl Job<RowsOut<'_>> for Independent<'_> {
     #[inline(always)]
     fn block<const W: usize>(&self, first: usize, (q, status, mut m): RowsOut<'_>) {
@@ -204,17 +227,13 @@ impl Job<RowsOut<'_>> for Independent<'_> {
         let mut loaded: Option<[usize; W]> = None;
         for start in (0..rows).step_by(W) {
             let valid = W.min(rows - start);
-            let lanes = lane_rows::<W>(first + start, first + rows);
-            let seeds = lanes.map(|r| self.seeds.key(r / self.points));
+            let lanes = self.path_points::<W>(first + start, first + rows);
+            let seeds = lanes.map(|(b, _)| self.seeds.key(b));
             if loaded != Some(seeds) {
                 seed_points(chain, &self.seeds, seeds, &mut old);
                 loaded = Some(seeds);
             }
-            let target = targets(
-                chain,
-                &self.paths,
-                lanes.map(|r| (r / self.points, r % self.points)),
-            );
+            let target = targets(chain, &self.paths, lanes);
             let out = &mut q.data[start * n..(start + valid) * n];
             let keep = m.is_some();
             let (end, codes) = sweep(chain, &old, target, self.clamp, |k, p, angle| {

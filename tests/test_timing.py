@@ -198,3 +198,128 @@ def test_a_trajectory_made_from_arrays_has_no_law():
     )
     with pytest.raises(planarik.PlanarikError, match="carries no time law"):
         traj.at(np.zeros(1))
+
+
+# --- planarik plan --max-velocity V --max-acceleration A --------------------------------------
+
+PAPER_ARGV = [
+    "plan",
+    "--lengths",
+    "4,3.5,3,2.5,2",
+    "--q0-deg",
+    "150,90,80,60,40",
+    "--slope",
+    "-1",
+    "--target-x",
+    "3",
+]
+TIMED = [*PAPER_ARGV, "--max-velocity", "1", "--max-acceleration", "0.5,1,1,1,2"]
+
+
+def _paper_retimed(arm, q0, seeding, **kwargs):
+    plan = arm.plan(q0, paths.slope_line(arm.end_effector(q0), -1.0, 3.0), seeding=seeding)
+    return planarik.retime(plan, max_velocity=1.0, max_acceleration=[0.5, 1, 1, 1, 2], **kwargs)
+
+
+def test_cli_writes_the_timed_trajectories(tmp_path, capsys, arm, q0):
+    from planarik.cli import main
+
+    assert main([*TIMED, "--trajectory", str(tmp_path / "t.npz")]) == 0
+    err = capsys.readouterr().err
+    with np.load(tmp_path / "t.npz") as data:
+        for seeding in ("initial", "previous"):
+            expected = _paper_retimed(arm, q0, seeding)
+            assert f"{seeding}: timed motion {expected.duration:.4g} s, 11 samples" in err
+            for field in ("times", "joint_angles", "joint_velocities", "joint_accelerations"):
+                got = data[f"{seeding}_{field}"]
+                assert got.tobytes() == getattr(expected, field).tobytes()
+            np.testing.assert_array_equal(data[f"{seeding}_waypoints"], expected.waypoints)
+        np.testing.assert_array_equal(data["max_acceleration"], [0.5, 1, 1, 1, 2])
+
+
+def test_cli_trajectory_as_json_and_csv_with_dt(tmp_path, capsys, arm, q0):
+    import csv
+    import json
+
+    from planarik.cli import main
+
+    argv = [*TIMED, "--seeding", "initial", "--dt", "0.05"]
+    assert main([*argv, "--trajectory", str(tmp_path / "t.json")]) == 0
+    assert main([*argv, "--trajectory", str(tmp_path / "t.csv")]) == 0
+    expected = _paper_retimed(arm, q0, "initial", dt=0.05)
+    data = json.loads((tmp_path / "t.json").read_text())["trajectories"]["initial"]
+    assert data["duration"] == expected.duration
+    np.testing.assert_array_equal(data["times"], expected.times)
+    np.testing.assert_array_equal(data["joint_velocities"], expected.joint_velocities)
+    with open(tmp_path / "t.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == len(expected.times)
+    np.testing.assert_array_equal([float(r["t"]) for r in rows], expected.times)
+    np.testing.assert_array_equal(
+        [float(r["alpha5"]) for r in rows], expected.joint_accelerations[:, 4]
+    )
+    points = [int(r["point"]) for r in rows if r["point"]]
+    assert points == list(range(11))
+    assert [i for i, r in enumerate(rows) if r["point"]] == expected.waypoints.tolist()
+
+
+def test_cli_animation_plays_at_real_time(tmp_path, capsys, arm, q0):
+    from PIL import Image
+
+    from planarik.cli import main
+
+    gif = tmp_path / "motion.gif"
+    argv = [*TIMED, "--seeding", "previous", "--animate", str(gif), "--fps", "20"]
+    assert main(argv) == 0
+    duration = _paper_retimed(arm, q0, "previous").duration
+    with Image.open(gif) as image:
+        frames = image.n_frames
+        per_frame = image.info["duration"]  # milliseconds
+    assert per_frame == 50  # 1 / 20 s
+    assert frames == math.floor(duration * 20) + 1 + (duration * 20 % 1 > 0)
+    assert abs(frames - 1 - duration * 20) < 1  # frame k at k / 20 s: the motion's own clock
+    # without limits: one frame per planned point, as before
+    assert main([*PAPER_ARGV, "--seeding", "previous", "--animate", str(gif)]) == 0
+    with Image.open(gif) as image:
+        assert image.n_frames == 11 and image.info["duration"] == 100
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--max-velocity", "1"], "--max-velocity and --max-acceleration go together"),
+        (["--max-velocity", "1", "--max-acceleration", "0"], "--max-acceleration: every limit"),
+        (
+            ["--max-velocity", "1,2", "--max-acceleration", "1"],
+            "--max-velocity: expected 1 limit or 5",
+        ),
+        (["--trajectory", "t.npz"], "--trajectory needs --max-velocity and --max-acceleration"),
+        (["--max-velocity", "1", "--max-acceleration", "1", "--dt", "-1"], "--dt: expected"),
+        (["--fps", "0"], "--fps: expected a finite number > 0"),
+        (
+            ["--max-velocity", "1", "--max-acceleration", "1", "--trajectory", "t.txt"],
+            "--trajectory t.txt: expected",
+        ),
+    ],
+)
+def test_cli_bad_timing_flags_exit_2_with_one_line(tmp_path, capsys, monkeypatch, extra, message):
+    from planarik.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main([*PAPER_ARGV, *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("planarik plan: error: ") and message in err
+    assert err.count("\n") == 1
+    assert not list(tmp_path.iterdir())
+
+
+def test_cli_unreachable_points_need_clamping_to_be_timed(tmp_path, capsys):
+    from planarik.cli import main
+
+    argv = [*TIMED[:5], "--to=20,0", "--steps", "4", *TIMED[-4:]]  # leaves the workspace
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "the 'initial' plan has 2 unreachable point(s) (the first is point 3)" in err
+    assert "--unreachable clamp" in err
+    assert main([*argv, "--unreachable", "clamp", "--trajectory", str(tmp_path / "t.npz")]) == 0
+    assert (tmp_path / "t.npz").exists()

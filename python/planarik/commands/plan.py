@@ -1,7 +1,10 @@
 """``planarik plan``: plan one path with one or both seedings and compare them.
 
 Prints the comparison as a markdown table on stdout (status lines go to stderr, so the table can
-be redirected on its own), and optionally writes a figure, an animation and the plans.
+be redirected on its own), and optionally writes a figure, an animation and the plans. With
+``--max-velocity`` and ``--max-acceleration`` it also times each plan (``planarik.retime``),
+prints the durations, writes the timed trajectories (``--trajectory``) and animates the motion at
+real time.
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from ._common import (
 )
 
 DEFAULT_STEPS = 10
+DEFAULT_FPS = 10.0
 OUT_SUFFIXES = (".csv", ".json", ".npz")
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 
@@ -75,6 +79,33 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE", help="figure of the plans and manipulability")
     p.add_argument("--animate", metavar="FILE", help=".gif or .mp4, one per seeding")
     p.add_argument("--out", metavar="FILE", help="the plans as .csv, .json or .npz")
+    timing = p.add_argument_group(
+        "time law (needs planarik[timing])",
+        "Give both limits to time each plan: the time-optimal motion through every planned "
+        "pose, from rest to rest, within the limits (planarik.retime). Each is one number for "
+        "every joint or one per joint. With --animate the animation then plays at real time.",
+    )
+    timing.add_argument(
+        "--max-velocity", type=float_list, metavar="V[,V2,...]", help="joint speed limit, rad/s"
+    )
+    timing.add_argument(
+        "--max-acceleration",
+        type=float_list,
+        metavar="A[,A2,...]",
+        help="joint acceleration limit, rad/s^2",
+    )
+    timing.add_argument(
+        "--dt", type=float, metavar="SECONDS", help="sample the motion every SECONDS too"
+    )
+    timing.add_argument(
+        "--trajectory", metavar="FILE", help="the timed trajectories as .csv, .json or .npz"
+    )
+    p.add_argument(
+        "--fps",
+        type=float,
+        metavar="N",
+        help=f"animation frames per second (default {DEFAULT_FPS:g}; timed: real time)",
+    )
     p.set_defaults(func=run)
     return p
 
@@ -93,11 +124,19 @@ def _run(args) -> int:
         raise InvalidInputError(f"{flag}: expected {arm.n} angles (one per link), got {len(q0)}")
     q0 = np.radians(q0) if flag == "--q0-deg" else np.asarray(q0, dtype=np.float64)
     start = arm.end_effector(q0)
+    if args.fps is not None and not (math.isfinite(args.fps) and args.fps > 0):
+        raise InvalidInputError(f"--fps: expected a finite number > 0, got {args.fps:g}")
+    limits = _time_limits(args, arm.n)
     outputs = _check_outputs(args)
     path = _build_path(args, start)
     seedings = ("initial", "previous") if args.seeding == "both" else (args.seeding,)
     comparison = compare(arm, q0, path, seedings, args.loops, unreachable=args.unreachable)
     print(comparison.to_markdown())
+    timed = _retimed(comparison, limits, args.dt) if limits is not None else None
+    if timed is not None and args.trajectory:
+        with open_atomically(outputs["trajectory"]) as handle:
+            _write_trajectories(timed, limits, outputs["trajectory"], handle)
+        _note(f"wrote {args.trajectory}")
     if args.out:
         with open_atomically(outputs["out"]) as handle:
             _write_plans(comparison, outputs["out"], handle)
@@ -109,7 +148,15 @@ def _run(args) -> int:
         from ..plot import animate
 
         for seeding, target in _animation_files(outputs["animate"], seedings).items():
-            animate(comparison.plans[seeding], target)
+            fps = DEFAULT_FPS if args.fps is None else args.fps
+            if timed is None:
+                animate(comparison.plans[seeding], target, fps=fps)
+            else:  # one frame every 1 / fps seconds of the motion: plays at real time
+                animate(
+                    _real_time_frames(arm, comparison.plans[seeding], timed[seeding], fps),
+                    target,
+                    fps=fps,
+                )
             _note(f"wrote {target}")
     return 0
 
@@ -141,6 +188,8 @@ def _check_outputs(args):
     outputs = {}
     if args.out:
         outputs["out"] = output_path(args.out, OUT_SUFFIXES)
+    if args.trajectory:
+        outputs["trajectory"] = output_path(args.trajectory, OUT_SUFFIXES, "--trajectory")
     if args.plot:
         outputs["plot"] = output_path(args.plot, FIGURE_SUFFIXES, "--plot")
     if args.animate:
@@ -172,6 +221,128 @@ def _write_figure(comparison, target):
         save(fig, target)
     finally:
         plt.close(fig)  # a command line run shows nothing; free the figure
+
+
+# --- time laws ----------------------------------------------------------------------------------
+
+
+def _time_limits(args, n):
+    """``(max_velocity, max_acceleration)`` as (n,) arrays, or None; checked before any work."""
+    given = (args.max_velocity is not None, args.max_acceleration is not None)
+    extras = [
+        flag for flag, value in (("--dt", args.dt), ("--trajectory", args.trajectory)) if value
+    ]
+    if not any(given):
+        if extras:
+            raise InvalidInputError(f"{extras[0]} needs --max-velocity and --max-acceleration")
+        return None
+    if not all(given):
+        raise InvalidInputError("--max-velocity and --max-acceleration go together")
+    limits = []
+    for flag, values in (
+        ("--max-velocity", args.max_velocity),
+        ("--max-acceleration", args.max_acceleration),
+    ):
+        if len(values) not in (1, n):
+            raise InvalidInputError(
+                f"{flag}: expected 1 limit or {n} (one per joint), got {len(values)}"
+            )
+        for value in values:
+            if not (math.isfinite(value) and value > 0):
+                raise InvalidInputError(
+                    f"{flag}: every limit must be a finite number > 0, got {value:g}"
+                )
+        limits.append(np.broadcast_to(np.asarray(values, dtype=np.float64), (n,)).copy())
+    if args.dt is not None and not (math.isfinite(args.dt) and args.dt > 0):
+        raise InvalidInputError(f"--dt: expected a finite number of seconds > 0, got {args.dt:g}")
+    try:
+        import toppra  # noqa: F401
+    except ImportError:
+        raise PlanarikError(
+            "--max-velocity/--max-acceleration need toppra: pip install 'planarik[timing]'"
+        ) from None
+    return limits[0], limits[1]
+
+
+def _retimed(comparison, limits, dt):
+    """The timed trajectory of each plan; a plan with unreachable points is an input error."""
+    from ..timing import retime
+
+    timed = {}
+    for seeding, plan in comparison.plans.items():
+        bad = np.flatnonzero(plan.status == planarik.STATUS_UNREACHABLE)
+        if bad.size:
+            raise InvalidInputError(
+                f"--max-velocity/--max-acceleration: the {seeding!r} plan has {bad.size} "
+                f"unreachable point(s) (the first is point {bad[0]}) and no pose there to pass "
+                "through; time it with --unreachable clamp"
+            )
+        timed[seeding] = retime(plan, max_velocity=limits[0], max_acceleration=limits[1], dt=dt)
+        trajectory = timed[seeding]
+        _note(
+            f"{seeding}: timed motion {trajectory.duration:.4g} s, {len(trajectory.times)} samples"
+        )
+    return timed
+
+
+def _real_time_frames(arm, plan, trajectory, fps):
+    """The plan's arm at every 1 / fps seconds of its motion (and at its end), as a Plan."""
+    times = np.append(np.arange(0.0, trajectory.duration, 1.0 / fps), trajectory.duration)
+    theta, _, _ = trajectory.at(times)
+    q = planarik.to_link_angles(theta)
+    points = arm.fk(q)
+    m = planarik.manipulability(arm.lengths, q)
+    status = np.zeros(len(times), dtype=np.uint8)
+    return planarik.Plan(arm.lengths, points[:, -1, :], q, points, m, status, plan.seeding)
+
+
+def _write_trajectories(timed, limits, target, handle):
+    """The timed trajectories, in the format of ``target``'s suffix (any case)."""
+    suffix = Path(target).suffix.lower()
+    if suffix == ".npz":
+        arrays = {"max_velocity": limits[0], "max_acceleration": limits[1]}
+        for s, traj in timed.items():
+            for field in ("times", "joint_angles", "joint_velocities", "joint_accelerations"):
+                arrays[f"{s}_{field}"] = getattr(traj, field)
+            arrays[f"{s}_waypoints"] = traj.waypoints
+        np.savez(handle, **arrays)
+    elif suffix == ".json":
+        data = {
+            "max_velocity": limits[0].tolist(),
+            "max_acceleration": limits[1].tolist(),
+            "trajectories": {
+                s: {
+                    "duration": traj.duration,
+                    "times": traj.times.tolist(),
+                    "joint_angles": traj.joint_angles.tolist(),
+                    "joint_velocities": traj.joint_velocities.tolist(),
+                    "joint_accelerations": traj.joint_accelerations.tolist(),
+                    "waypoints": traj.waypoints.tolist(),
+                }
+                for s, traj in timed.items()
+            },
+        }
+        handle.write(json.dumps(data, indent=1, allow_nan=False).encode("utf-8"))
+    else:
+        handle.write(_trajectory_csv(timed).encode("utf-8"))
+
+
+def _trajectory_csv(timed):
+    n = next(iter(timed.values())).joint_angles.shape[1]
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    columns = [f"{name}{i + 1}" for name in ("theta", "omega", "alpha") for i in range(n)]
+    writer.writerow(["seeding", "t", "point", *columns])
+    for s, traj in timed.items():
+        point = np.full(len(traj.times), -1)
+        point[traj.waypoints[::-1]] = np.arange(len(traj.waypoints))[::-1]  # first of equal ones
+        rows = zip(
+            traj.times, point, traj.joint_angles, traj.joint_velocities, traj.joint_accelerations
+        )
+        for t, k, theta, omega, alpha in rows:
+            numbers = [repr(float(v)) for v in (*theta, *omega, *alpha)]
+            writer.writerow([s, repr(float(t)), "" if k < 0 else int(k), *numbers])
+    return buf.getvalue()
 
 
 # --- --out formats ------------------------------------------------------------------------------

@@ -72,14 +72,23 @@ pub(crate) fn joint_angles(q: &[f64], theta: &mut [f64]) {
     }
 }
 
-/// Adds `d/d theta_k` terms (`g_theta`) into the link-angle gradient `g`: `theta_k` grows with
+/// Joint angle `k` of link angles `q`.
+#[inline]
+pub(crate) fn joint_angle(q: &[f64], k: usize) -> f64 {
+    if k == 0 {
+        q[0]
+    } else {
+        q[k] - q[k - 1]
+    }
+}
+
+/// Adds `d`, a derivative by `theta_k`, into the link-angle gradient `g`: `theta_k` grows with
 /// `q_k` and shrinks with `q_(k-1)`.
-fn add_joint_gradient(g_theta: &[f64], g: &mut [f64]) {
-    for (k, &d) in g_theta.iter().enumerate() {
-        g[k] += d;
-        if k > 0 {
-            g[k - 1] -= d;
-        }
+#[inline]
+fn add_joint_derivative(g: &mut [f64], k: usize, d: f64) {
+    g[k] += d;
+    if k > 0 {
+        g[k - 1] -= d;
     }
 }
 
@@ -103,39 +112,32 @@ pub(crate) struct Scored<'a> {
 
 impl Goal for Scored<'_> {
     fn value_and_gradient(&self, q: &[f64], g: &mut [f64]) -> f64 {
-        let n = q.len();
         g.fill(0.0);
         let mut value = 0.0;
         if let Some(wrt) = self.objective.measure {
             value += log_manipulability(self.chain, q, wrt, g);
         }
-        let mut theta = vec![0.0; n];
-        joint_angles(q, &mut theta);
-        let mut g_theta = vec![0.0; n];
         if let (Some(limits), true) = (self.limits, self.objective.limit_margin > 0.0) {
             let weight = self.objective.limit_margin;
-            for k in 0..n {
+            for k in 0..q.len() {
                 let (lower, upper) = limits.bounds(k);
                 let half = 0.5 * (upper - lower);
                 if !(half.is_finite() && half > 0.0) {
                     continue; // one-sided, free or fixed: no centre to keep away from the bounds
                 }
-                let off = (wrap(theta[k]) - 0.5 * (lower + upper)) / half;
+                let off = (wrap(joint_angle(q, k)) - 0.5 * (lower + upper)) / half;
                 value -= weight * off * off;
-                g_theta[k] -= weight * 2.0 * off / half;
+                add_joint_derivative(g, k, -weight * 2.0 * off / half);
             }
         }
         if let (Some(rest), true) = (&self.objective.rest, self.objective.rest_weight > 0.0) {
-            let mut rest_theta = vec![0.0; n];
-            joint_angles(rest, &mut rest_theta);
             let weight = self.objective.rest_weight;
-            for k in 0..n {
-                let off = wrap(theta[k] - rest_theta[k]);
+            for k in 0..q.len() {
+                let off = wrap(joint_angle(q, k) - joint_angle(rest, k));
                 value -= weight * off * off;
-                g_theta[k] -= weight * 2.0 * off;
+                add_joint_derivative(g, k, -weight * 2.0 * off);
             }
         }
-        add_joint_gradient(&g_theta, g);
         value
     }
 }
@@ -148,54 +150,50 @@ pub(crate) struct Nearest<'a> {
 
 impl Goal for Nearest<'_> {
     fn value_and_gradient(&self, q: &[f64], g: &mut [f64]) -> f64 {
-        let n = q.len();
-        let mut theta = vec![0.0; n];
-        joint_angles(q, &mut theta);
-        let mut g_theta = vec![0.0; n];
-        let mut value = 0.0;
-        for k in 0..n {
-            let off = wrap(theta[k] - self.near[k]);
-            value -= off * off;
-            g_theta[k] = -2.0 * off;
-        }
         g.fill(0.0);
-        add_joint_gradient(&g_theta, g);
+        let mut value = 0.0;
+        for k in 0..q.len() {
+            let off = wrap(joint_angle(q, k) - self.near[k]);
+            value -= off * off;
+            add_joint_derivative(g, k, -2.0 * off);
+        }
         value
     }
 }
 
-/// `sum_k violation_k^2` of the joint angles of `q` against `limits`, gradient into `g`.
-pub(crate) fn violation(limits: &Limits, q: &[f64], g: &mut [f64]) -> f64 {
-    violation_inside(limits, 0.0, q, g)
-}
-
-/// [`violation`] of the bounds moved `margin` inward (at most a quarter of each span).
+/// `sum_k violation_k^2` of the joint angles of `q` against `limits` with the bounds moved
+/// `margin` inward (at most a quarter of each span), gradient into `g`.
 pub(crate) fn violation_inside(limits: &Limits, margin: f64, q: &[f64], g: &mut [f64]) -> f64 {
-    let n = q.len();
-    let mut theta = vec![0.0; n];
-    joint_angles(q, &mut theta);
-    let mut g_theta = vec![0.0; n];
+    g.fill(0.0);
     let mut total = 0.0;
-    for k in 0..n {
+    for k in 0..q.len() {
         let (lower, upper) = limits.bounds(k);
         let inward = if margin > 0.0 && upper > lower {
             margin.min(0.25 * (upper - lower))
         } else {
             0.0
         };
-        let wrapped = wrap(theta[k]);
+        let wrapped = wrap(joint_angle(q, k));
         let (below, above) = (lower + inward - wrapped, wrapped - (upper - inward));
         if below > 0.0 {
             total += below * below;
-            g_theta[k] = -2.0 * below;
+            add_joint_derivative(g, k, -2.0 * below);
         } else if above > 0.0 {
             total += above * above;
-            g_theta[k] = 2.0 * above;
+            add_joint_derivative(g, k, 2.0 * above);
         }
     }
-    g.fill(0.0);
-    add_joint_gradient(&g_theta, g);
     total
+}
+
+/// `sum_k violation_k^2` without its gradient.
+pub(crate) fn violation_of(limits: &Limits, q: &[f64]) -> f64 {
+    (0..q.len())
+        .map(|k| {
+            let broken = limits.violation(k, joint_angle(q, k));
+            broken * broken
+        })
+        .sum()
 }
 
 /// `log m(q)` (internal units) and its gradient added into `g`.
@@ -204,49 +202,51 @@ pub(crate) fn violation_inside(limits: &Limits, margin: f64, q: &[f64], g: &mut 
 /// p_(k-1)` for joint angles) and `G = sum u_k u_k^T`, `m^2 = det G`, and `d log m / dq_j =
 /// (G^-1 U_j) . (l_j e_j^perp)` where `U_j` sums the columns that move with `q_j`.
 fn log_manipulability(chain: &Chain, q: &[f64], wrt: Wrt, g: &mut [f64]) -> f64 {
-    let n = q.len();
     let lengths = chain.lengths();
-    let links: Vec<(f64, f64)> = q
-        .iter()
-        .zip(lengths)
-        .map(|(&a, &l)| (l * a.cos(), l * a.sin()))
-        .collect();
-    // Columns u_k: link vectors, or the end effector seen from joint k - 1 (suffix sums).
-    let mut columns = links.clone();
-    if wrt == Wrt::Joint {
-        for k in (0..n - 1).rev() {
-            columns[k] = (
-                columns[k].0 + columns[k + 1].0,
-                columns[k].1 + columns[k + 1].1,
-            );
-        }
-    }
+    let link = |k: usize| {
+        let (s, c) = q[k].sin_cos();
+        (lengths[k] * c, lengths[k] * s)
+    };
+    let end = (0..q.len()).fold((0.0, 0.0), |e, k| {
+        let l = link(k);
+        (e.0 + l.0, e.1 + l.1)
+    });
+    // Columns u_k: link vectors, or the end effector seen from joint k - 1.
     let (mut xx, mut yy, mut xy) = (0.0, 0.0, 0.0);
-    for &(x, y) in &columns {
-        xx += x * x;
-        yy += y * y;
-        xy += x * y;
+    let mut behind = (0.0, 0.0); // joint k - 1
+    for k in 0..q.len() {
+        let l = link(k);
+        let u = match wrt {
+            Wrt::Link => l,
+            Wrt::Joint => (end.0 - behind.0, end.1 - behind.1),
+        };
+        behind = (behind.0 + l.0, behind.1 + l.1);
+        xx += u.0 * u.0;
+        yy += u.1 * u.1;
+        xy += u.0 * u.1;
     }
     let det = xx * yy - xy * xy;
     if det.is_nan() || det <= 0.0 {
         return f64::NEG_INFINITY; // singular: no gradient to follow from here
     }
     let (ixx, iyy, ixy) = (yy / det, xx / det, -xy / det); // G^-1
-    let mut prefix = (0.0, 0.0);
-    for j in 0..n {
+    let (mut prefix, mut behind) = ((0.0, 0.0), (0.0, 0.0));
+    for k in 0..q.len() {
+        let l = link(k);
         let moving = match wrt {
-            Wrt::Link => columns[j],
+            Wrt::Link => l,
             Wrt::Joint => {
-                prefix = (prefix.0 + columns[j].0, prefix.1 + columns[j].1);
+                let u = (end.0 - behind.0, end.1 - behind.1);
+                prefix = (prefix.0 + u.0, prefix.1 + u.1);
                 prefix
             }
         };
+        behind = (behind.0 + l.0, behind.1 + l.1);
         let solved = (
             ixx * moving.0 + ixy * moving.1,
             ixy * moving.0 + iyy * moving.1,
         );
-        let perp = (-links[j].1, links[j].0);
-        g[j] += solved.0 * perp.0 + solved.1 * perp.1;
+        g[k] += solved.0 * -l.1 + solved.1 * l.0;
     }
     0.5 * det.ln()
 }

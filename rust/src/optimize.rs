@@ -16,7 +16,7 @@ use crate::kernel::{joint_points, sweep, Status};
 use crate::lanes::{F, P};
 use crate::limits::{wrap, Limits};
 use crate::objective::{
-    joint_angles, violation, violation_inside, Goal, Nearest, Objective, Scored,
+    joint_angles, violation_inside, violation_of, Goal, Nearest, Objective, Scored,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -207,8 +207,7 @@ impl<'a> Problem<'a> {
     }
 
     fn violation(&self, q: &[f64]) -> f64 {
-        self.limits
-            .map_or(0.0, |l| violation(l, q, &mut vec![0.0; q.len()]))
+        self.limits.map_or(0.0, |l| violation_of(l, q))
     }
 
     /// `q` moved along the self-motion until no limit is broken, or the least-violating pose
@@ -494,10 +493,13 @@ impl<'a> Problem<'a> {
 }
 
 /// The directions that keep the end effector still and the fixed joints' angles constant:
-/// `v - C^T (C C^T)^-1 C v` with `C` the Jacobian's two rows and a row per fixed joint.
+/// `v - C^T (C C^T)^-1 C v` with `C` the Jacobian's two rows and a row per fixed joint. With no
+/// fixed joint (the usual case) `C C^T` is 2 x 2 and is inverted in closed form.
 struct Constraints {
     rows: DMatrix<f64>,
     gram_inverse: Option<DMatrix<f64>>,
+    /// `(C C^T)^-1` of the Jacobian alone, `(xx, yy, xy)`, when no joint is fixed.
+    jacobian_only: Option<(f64, f64, f64)>,
 }
 
 impl Constraints {
@@ -506,8 +508,20 @@ impl Constraints {
         let count = 2 + fixed.iter().filter(|f| **f).count();
         let mut rows = DMatrix::<f64>::zeros(count, n);
         for (k, (&angle, &l)) in q.iter().zip(chain.lengths()).enumerate() {
-            rows[(0, k)] = -l * angle.sin();
-            rows[(1, k)] = l * angle.cos();
+            let (s, c) = angle.sin_cos();
+            rows[(0, k)] = -l * s;
+            rows[(1, k)] = l * c;
+        }
+        if count == 2 {
+            let (a, b) = (rows.row(0), rows.row(1));
+            let (aa, bb, ab) = (a.dot(&a), b.dot(&b), a.dot(&b));
+            let det = aa * bb - ab * ab;
+            let jacobian_only = (det > 0.0).then(|| (bb / det, aa / det, -ab / det));
+            return Self {
+                rows,
+                gram_inverse: None,
+                jacobian_only,
+            };
         }
         let joints = fixed
             .iter()
@@ -525,11 +539,24 @@ impl Constraints {
             .clone()
             .try_inverse()
             .or_else(|| gram.pseudo_inverse(1e-12).ok());
-        Self { rows, gram_inverse }
+        Self {
+            rows,
+            gram_inverse,
+            jacobian_only: None,
+        }
     }
 
-    /// The least-norm `d` with `C d = rhs`.
+    /// `C^T (C C^T)^-1 rhs`: the least-norm `d` with `C d = rhs`.
     fn solve(&self, rhs: &DVector<f64>) -> DVector<f64> {
+        if self.rows.nrows() == 2 {
+            let Some((ixx, iyy, ixy)) = self.jacobian_only else {
+                return DVector::zeros(self.rows.ncols());
+            };
+            let (l0, l1) = (ixx * rhs[0] + ixy * rhs[1], ixy * rhs[0] + iyy * rhs[1]);
+            return DVector::from_fn(self.rows.ncols(), |k, _| {
+                self.rows[(0, k)] * l0 + self.rows[(1, k)] * l1
+            });
+        }
         match &self.gram_inverse {
             Some(inverse) => self.rows.transpose() * (inverse * rhs),
             None => DVector::zeros(self.rows.ncols()),
@@ -537,10 +564,10 @@ impl Constraints {
     }
 
     fn project(&self, v: &DVector<f64>) -> DVector<f64> {
-        match &self.gram_inverse {
-            Some(inverse) => v - self.rows.transpose() * (inverse * (&self.rows * v)),
-            None => DVector::zeros(v.len()),
+        if self.rows.nrows() == 2 && self.jacobian_only.is_none() {
+            return DVector::zeros(v.len()); // singular: no direction keeps the target
         }
+        v - self.solve(&(&self.rows * v))
     }
 }
 
@@ -580,6 +607,6 @@ impl Goal for Descent<'_> {
     }
 
     fn done(&self, q: &[f64]) -> bool {
-        violation(self.limits, q, &mut vec![0.0; q.len()]) == 0.0
+        violation_of(self.limits, q) == 0.0
     }
 }

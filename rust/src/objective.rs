@@ -231,7 +231,7 @@ fn log_manipulability(chain: &Chain, q: &[f64], wrt: Wrt, g: &mut [f64]) -> f64 
     }
     let (ixx, iyy, ixy) = (yy / det, xx / det, -xy / det); // G^-1
     let (mut prefix, mut behind) = ((0.0, 0.0), (0.0, 0.0));
-    for k in 0..q.len() {
+    for (k, slot) in g.iter_mut().enumerate().take(q.len()) {
         let l = link(k);
         let moving = match wrt {
             Wrt::Link => l,
@@ -246,7 +246,7 @@ fn log_manipulability(chain: &Chain, q: &[f64], wrt: Wrt, g: &mut [f64]) -> f64 
             ixx * moving.0 + ixy * moving.1,
             ixy * moving.0 + iyy * moving.1,
         );
-        g[k] += solved.0 * -l.1 + solved.1 * l.0;
+        *slot += solved.0 * -l.1 + solved.1 * l.0;
     }
     0.5 * det.ln()
 }

@@ -86,7 +86,8 @@ def main(argv=None) -> int:
                 # Per chunk: the status counts and the first row of angles (every chunk's
                 # task solves all of its rows; only these few numbers leave the worker).
                 counts = da.bincount(result.status, minlength=3)
-                firsts = result.link_angles[np.cumsum((0,) + targets.chunks[0][:-1])]
+                blocks = ((1,) * len(targets.chunks[0]), (LENGTHS.size,))
+                firsts = result.link_angles.map_blocks(_first_row, chunks=blocks, dtype=float)
 
                 def reduced(counts=counts, firsts=firsts):
                     return dask.compute(counts, firsts)
@@ -114,6 +115,10 @@ def main(argv=None) -> int:
         return 0
     finally:
         shutil.rmtree(folder, ignore_errors=True)
+
+
+def _first_row(block):
+    return block[:1].copy()
 
 
 def _best(rounds, run):

@@ -86,6 +86,22 @@ def test_solve_batch_is_bitwise_the_in_process_result(client, seeds, unreachable
     assert sorted(k[1] for k in solves) == list(range(len(CHUNKS)))  # a task per chunk, once
 
 
+def test_other_options_reach_every_task(client):
+    # The redundancy options: an objective with a rest pose (an array inside the option) and
+    # joint limits, on 2,000 targets.
+    limits = np.array([[-np.inf, np.inf]] + [[-2.0, 2.0]] * 4)
+    objective = planarik.Objective(rest=Q0, rest_weight=0.1)
+    options = {"objective": objective, "limits": limits}
+    targets, seeds = TARGETS[:2000], SEEDS[:2000]
+    eager = planarik.solve_batch(LENGTHS, seeds, targets, **options)
+    lazy = pdask.solve_batch(LENGTHS, chunked(seeds, 700), chunked(targets, 700), **options)
+    same_bits(lazy, eager)
+    paths = RNG.uniform(-10.0, 10.0, (40, 5, 2))
+    eager_plan = planarik.plan_batch(LENGTHS, Q0, paths, seeding="previous", **options)
+    lazy_plan = pdask.plan_batch(LENGTHS, Q0, chunked(paths, 15), seeding="previous", **options)
+    same_bits(lazy_plan, eager_plan)
+
+
 def test_other_dtypes_and_column_chunks_convert_as_in_process(client):
     targets = TARGETS.astype(np.float32)
     eager = planarik.solve_batch(LENGTHS, Q0, targets)

@@ -41,6 +41,7 @@ Example, on a ``distributed`` cluster::
 from __future__ import annotations
 
 import copy
+import dataclasses
 import functools
 import operator
 import re
@@ -431,6 +432,13 @@ def _aligned_memory(block: Any) -> Any:
     """
     if isinstance(block, np.ndarray) and not block.flags.aligned:
         return np.array(block, order="C")
+    if dataclasses.is_dataclass(block) and not isinstance(block, type):  # an Objective's rest
+        changes = {
+            f.name: _aligned_memory(getattr(block, f.name))
+            for f in dataclasses.fields(block)
+            if isinstance(getattr(block, f.name), np.ndarray)
+        }
+        return dataclasses.replace(block, **changes) if changes else block
     return block
 
 

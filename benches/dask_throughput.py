@@ -102,7 +102,13 @@ def main(argv=None) -> int:
                     store = folder / "result.zarr"
                     shutil.rmtree(store, ignore_errors=True)
                     writes = [
-                        da.to_zarr(result.link_angles, str(store), "link_angles", compute=False),
+                        da.to_zarr(
+                            result.link_angles,
+                            str(store),
+                            "link_angles",
+                            compute=False,
+                            **uncompressed(),
+                        ),
                         da.to_zarr(result.status, str(store), "status", compute=False),
                     ]
                     return dask.compute(*writes)
@@ -177,6 +183,14 @@ def _memmapped(da, path, chunk):
         meta=np.empty((0, 0)),
         path=str(path),
     )
+
+
+def uncompressed() -> dict:
+    """zarr's keyword for no compression (random angles do not compress; it would only cost)."""
+    import zarr
+
+    major = int(zarr.__version__.split(".")[0])
+    return {"compressors": None} if major >= 3 else {"compressor": None}
 
 
 def _read_rows(path, block_info=None):

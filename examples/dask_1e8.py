@@ -8,11 +8,13 @@ The targets (uniform in the square [-16, 16]^2 around the paper's arm, from a fi
 written once to ``targets.npy`` chunk by chunk; each dask task reads its rows from the file
 memory-mapped (so neither the client nor a worker ever holds the whole array), solves them
 with ``planarik.dask.solve_batch`` (one thread per task) and writes its rows of ``link_angles``
-and ``status`` to ``result.zarr``. dask's progress bar shows the tasks; at the end the script
+and ``status`` to ``result.zarr`` (the angles uncompressed: random doubles do not compress,
+and compressing them costs more than the solve). dask's progress bar shows the tasks; at the
+end the script
 prints the status counts (read back from the store), the throughput and each worker's peak
 memory above what it used before the job.
 
-Disk: 16 bytes per target in, 41 out (before zarr's compression): about 6 GB for 1e8.
+Disk: 16 bytes per target in, 41 out: about 6 GB for 1e8.
 """
 
 from __future__ import annotations
@@ -61,7 +63,13 @@ def main(argv=None) -> int:
             store = folder / "result.zarr"
             shutil.rmtree(store, ignore_errors=True)
             writes = [
-                da.to_zarr(result.link_angles, str(store), component="link_angles", compute=False),
+                da.to_zarr(
+                    result.link_angles,
+                    str(store),
+                    component="link_angles",
+                    compute=False,
+                    **uncompressed(),
+                ),
                 da.to_zarr(result.status, str(store), component="status", compute=False),
             ]
             before = client.run(_reset_peak)
@@ -106,6 +114,14 @@ def memmapped_rows(da, path: Path, chunk: int):
         meta=np.empty((0, 0)),
         path=str(path),
     )
+
+
+def uncompressed() -> dict:
+    """zarr's keyword for no compression (random angles do not compress; it would only cost)."""
+    import zarr
+
+    major = int(zarr.__version__.split(".")[0])
+    return {"compressors": None} if major >= 3 else {"compressor": None}
 
 
 def _read_rows(path, block_info=None):

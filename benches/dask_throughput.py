@@ -1,25 +1,28 @@
 """planarik.dask on a 2-worker LocalCluster against one in-process ``threads=2`` call.
 
-    python benches/dask_throughput.py                 # 2e7 targets, chunks of 1e6, best of 3
+    python benches/dask_throughput.py                 # 2e7 targets, chunks of 1e6, best of 5
     python benches/dask_throughput.py --count 2e6 --rounds 1
 
 A script, not a pytest module. The paper's arm, targets uniform in the square [-16, 16]^2 (about
-31% out of reach, NaN rows), from a fixed seed, written once to a .npy file; each dask task
-reads its rows through a memory map (from the page cache after the first round). Three
-measurements, best of ``--rounds``:
+31% out of reach, NaN rows) and random seeds, from a fixed seed, written once to one .npy file
+of rows ``(x, y, seed_1 .. seed_5)``; each dask task reads a chunk of rows through a memory map
+(from the page cache after the first round), so a chunk's targets and seeds are on one worker.
+Three measurements, each the best of ``--rounds`` rounds taken in turn (the machine's load
+changes over a run; interleaving gives each the same):
 
-- **in-process**: ``planarik.solve_batch(..., threads=2)`` on the array in memory (loaded
+- **in-process**: ``planarik.solve_batch(..., threads=2)`` on the arrays in memory (loaded
   before the clock starts), outputs allocated by the call;
 - **dask, reduced**: ``planarik.dask.solve_batch`` (one thread per task, one task per worker at
   a time), of which only the status counts and each chunk's first row of angles leave the
-  workers (checked against the in-process result): the engine's throughput on the cluster;
-- **dask, to zarr**: the same, every row written to a zarr store (zarr's default compression),
-  as ``examples/dask_1e8.py`` does: the whole pipeline.
+  workers (checked against the in-process result): the engine's throughput on the cluster,
+  reading included;
+- **dask, to zarr**: the same, every row written to a zarr store (the angles uncompressed), as
+  ``examples/dask_1e8.py`` does: the whole pipeline.
 
-Per worker it reports the peak resident memory during the round (``VmHWM``, reset before it)
+Per worker it reports the largest peak resident memory of a round (``VmHWM``, reset before it)
 above the worker's resident memory just before, next to the size of one chunk's input and
 output. Both seedings of the rows are measured: one seed shared by all targets (planarik's fast
-path) and one random seed per target.
+path) and one seed per target.
 """
 
 from __future__ import annotations
@@ -49,15 +52,15 @@ def main(argv=None) -> int:
     count, chunk = int(args.count), int(args.chunk)
     folder = Path(tempfile.mkdtemp(prefix="planarik-bench-dask-"))
     try:
-        rng = np.random.default_rng(2026)
-        files = {
-            "targets": _write(folder / "targets.npy", rng, count, chunk, 2, -16.0, 16.0),
-            "seeds": _write(folder / "seeds.npy", rng, count, chunk, 5, -np.pi, np.pi),
-        }
+        # One file of rows (x, y, seed_1 .. seed_5): a task reads a chunk's targets and seeds
+        # together, so they are on one worker (two files would be read by two tasks, often on
+        # two workers, and one of the chunks would cross between them).
+        rows = _write(folder / "rows.npy", np.random.default_rng(2026), count, chunk)
         chunk_mb = chunk * 8 * (2 + 5 + 5) / 2**20 + chunk / 2**20
         print(
             f"{count:.0e} targets, chunks of {chunk:.0e} ({chunk_mb:.0f} MiB in and out with "
-            f"per-row seeds), best of {args.rounds}; {planarik.simd_path()} kernel"
+            f"per-row seeds), best of {args.rounds} interleaved rounds; "
+            f"{planarik.simd_path()} kernel; load average {_load()}"
         )
         cluster = LocalCluster(
             n_workers=2,
@@ -67,21 +70,20 @@ def main(argv=None) -> int:
             dashboard_address=None,
         )
         with cluster, Client(cluster) as client:
-            warm = planarik.dask.solve_batch(LENGTHS, Q0, _memmapped(da, files["targets"], chunk))
-            dask.compute(warm.status[: 2 * chunk].sum())  # the workers import planarik
+            table = _memmapped(da, rows, chunk)
+            warm = planarik.dask.solve_batch(LENGTHS, Q0, table[: 2 * chunk, :2])
+            dask.compute(warm.status.sum())  # the workers import planarik
             for seeding in ("shared", "per-row"):
-                targets_np = np.load(files["targets"])
-                seeds_np = Q0 if seeding == "shared" else np.load(files["seeds"])
-                eager = _best(
-                    args.rounds,
-                    lambda t=targets_np, s=seeds_np: planarik.solve_batch(LENGTHS, s, t, threads=2),
-                )
+                loaded = np.load(rows)
+                targets_np = np.ascontiguousarray(loaded[:, :2])
+                seeds_np = Q0 if seeding == "shared" else np.ascontiguousarray(loaded[:, 2:])
+                del loaded
                 reference = planarik.solve_batch(LENGTHS, seeds_np, targets_np, threads=2)
-                want_counts = np.bincount(reference.status, minlength=3)
-                want_firsts = reference.link_angles
-                del targets_np, seeds_np
-                targets = _memmapped(da, files["targets"], chunk)
-                seeds = Q0 if seeding == "shared" else _memmapped(da, files["seeds"], chunk)
+                starts = np.cumsum((0,) + table.chunks[0][:-1])
+                want = (np.bincount(reference.status, minlength=3), reference.link_angles[starts])
+                del reference
+                targets = table[:, :2]
+                seeds = Q0 if seeding == "shared" else table[:, 2:]
                 result = planarik.dask.solve_batch(LENGTHS, seeds, targets)
                 # Per chunk: the status counts and the first row of angles (every chunk's
                 # task solves all of its rows; only these few numbers leave the worker).
@@ -89,14 +91,11 @@ def main(argv=None) -> int:
                 blocks = ((1,) * len(targets.chunks[0]), (LENGTHS.size,))
                 firsts = result.link_angles.map_blocks(_first_row, chunks=blocks, dtype=float)
 
+                def in_process(t=targets_np, s=seeds_np):
+                    return planarik.solve_batch(LENGTHS, s, t, threads=2)
+
                 def reduced(counts=counts, firsts=firsts):
                     return dask.compute(counts, firsts)
-
-                lazy, memory, got = _on_cluster(client, args.rounds, reduced)
-                starts = np.cumsum((0,) + targets.chunks[0][:-1])
-                same = got[1].tobytes() == want_firsts[starts].tobytes()
-                if not (np.array_equal(got[0], want_counts) and same):
-                    raise SystemExit("dask's result differs from the in-process one")
 
                 def to_zarr(result=result):
                     store = folder / "result.zarr"
@@ -113,43 +112,51 @@ def main(argv=None) -> int:
                     ]
                     return dask.compute(*writes)
 
-                stored, stored_memory, _ = _on_cluster(client, args.rounds, to_zarr)
+                best = {"in-process": float("inf"), "reduced": float("inf"), "zarr": float("inf")}
+                memory: dict = {"reduced": {}, "zarr": {}}
+                for _ in range(args.rounds):  # interleaved: each sees the machine's load alike
+                    best["in-process"] = min(best["in-process"], _timed(in_process)[0])
+                    for label, run in (("reduced", reduced), ("zarr", to_zarr)):
+                        seconds, growth, got = _on_cluster(client, run)
+                        best[label] = min(best[label], seconds)
+                        for worker, grew in growth.items():
+                            memory[label][worker] = max(memory[label].get(worker, 0), grew)
+                        if label == "reduced":
+                            same = got[1].tobytes() == want[1].tobytes()
+                            if not (np.array_equal(got[0], want[0]) and same):
+                                raise SystemExit("dask's result differs from the in-process one")
+                del targets_np, seeds_np
+                eager = best["in-process"]
                 print(f"\nseeds {seeding}:")
                 _line("in-process threads=2", count, eager)
-                _line("dask 2 workers, reduced", count, lazy, eager, memory)
-                _line("dask 2 workers, to zarr", count, stored, eager, stored_memory)
+                _line("dask 2 workers, reduced", count, best["reduced"], eager, memory["reduced"])
+                _line("dask 2 workers, to zarr", count, best["zarr"], eager, memory["zarr"])
+        print(f"\nload average afterwards {_load()}")
         return 0
     finally:
         shutil.rmtree(folder, ignore_errors=True)
+
+
+def _load():
+    return " ".join(Path("/proc/loadavg").read_text().split()[:3])
 
 
 def _first_row(block):
     return block[:1].copy()
 
 
-def _best(rounds, run):
-    best = float("inf")
-    for _ in range(rounds):
-        start = time.perf_counter()
-        out = run()
-        best = min(best, time.perf_counter() - start)
-        del out
-    return best
+def _timed(run):
+    start = time.perf_counter()
+    out = run()
+    return time.perf_counter() - start, out
 
 
-def _on_cluster(client, rounds, run):
-    """Best time of ``run()`` on the cluster, the largest peak memory growth per worker, and the
-    last result."""
-    best, growth, result = float("inf"), {}, None
-    for _ in range(rounds):
-        before = client.run(_reset_peak)
-        start = time.perf_counter()
-        result = run()
-        best = min(best, time.perf_counter() - start)
-        peaks = client.run(_peak)
-        for worker, peak in peaks.items():
-            growth[worker] = max(growth.get(worker, 0), peak - before[worker])
-    return best, growth, result
+def _on_cluster(client, run):
+    """The time of ``run()`` on the cluster, each worker's peak memory growth, the result."""
+    before = client.run(_reset_peak)
+    seconds, result = _timed(run)
+    peaks = client.run(_peak)
+    return seconds, {w: peak - before[w] for w, peak in peaks.items()}, result
 
 
 def _line(label, count, seconds, eager=None, memory=None):
@@ -163,11 +170,13 @@ def _line(label, count, seconds, eager=None, memory=None):
     print(text)
 
 
-def _write(path, rng, count, chunk, width, lo, hi):
-    out = np.lib.format.open_memmap(path, mode="w+", dtype=np.float64, shape=(count, width))
+def _write(path, rng, count, chunk):
+    """``(count, 7)`` rows: a target uniform in [-16, 16]^2 and a seed uniform in [-pi, pi)^5."""
+    out = np.lib.format.open_memmap(path, mode="w+", dtype=np.float64, shape=(count, 7))
     for start in range(0, count, chunk):
         stop = min(count, start + chunk)
-        out[start:stop] = rng.uniform(lo, hi, (stop - start, width))
+        out[start:stop, :2] = rng.uniform(-16.0, 16.0, (stop - start, 2))
+        out[start:stop, 2:] = rng.uniform(-np.pi, np.pi, (stop - start, 5))
     out.flush()
     del out
     return path
@@ -218,7 +227,7 @@ def _parser():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--count", type=float, default=2e7)
     p.add_argument("--chunk", type=float, default=1e6)
-    p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--rounds", type=int, default=5)
     return p
 
 

@@ -137,19 +137,39 @@ fn lane_rows<const W: usize>(start: usize, end: usize) -> [usize; W] {
     std::array::from_fn(|i| (start + i).min(end - 1))
 }
 
-/// Joint points of the seeds `rows` of `seeds` (link angles), into `old`.
+/// Joint points of the seeds `rows` of `seeds` (link angles), into `old`; `angles` (`n`) is
+/// scratch for the seeds turned lane-major.
 #[inline(always)]
 fn seed_points<const W: usize>(
     chain: &Chain,
     seeds: &Broadcast<'_>,
     rows: [usize; W],
+    angles: &mut [F<W>],
     old: &mut [P<W>],
 ) {
-    joint_points(
-        chain,
-        |link| F::from_fn(|i| seeds.row(rows[i])[link]),
-        |k, p| old[k] = p,
-    );
+    gather(angles, |i| seeds.row(rows[i]));
+    joint_points(chain, |link| angles[link], |k, p| old[k] = p);
+}
+
+/// Row `row(i)` into lane `i` of `lanes`: rows turned lane-major with plain contiguous loops
+/// (one bounds check per row, not one per entry).
+#[inline(always)]
+fn gather<'r, const W: usize>(lanes: &mut [F<W>], row: impl Fn(usize) -> &'r [f64]) {
+    for i in 0..W {
+        for (lane, &value) in lanes.iter_mut().zip(row(i)) {
+            lane.0[i] = value;
+        }
+    }
+}
+
+/// Lane `i` of `lanes` into the `i`-th row of `rows`: the inverse of [`gather`].
+#[inline(always)]
+fn scatter<'r, const W: usize>(lanes: &[F<W>], rows: impl Iterator<Item = &'r mut [f64]>) {
+    for (i, row) in rows.enumerate().take(W) {
+        for (value, lane) in row.iter_mut().zip(lanes) {
+            *value = lane.0[i];
+        }
+    }
 }
 
 /// The targets of `rows`, `(x, y)` at `2 point` in row `b` of `paths`, in internal units.
@@ -224,26 +244,26 @@ impl Job<RowsOut<'_>> for Independent<'_> {
         let rows = status.data.len();
         let mut old = vec![P::<W>::zero(); n + 1];
         let mut new = vec![P::<W>::zero(); if m.is_some() { n + 1 } else { 0 }];
+        let mut angles = vec![F::<W>::splat(0.0); n];
         let mut loaded: Option<[usize; W]> = None;
         for start in (0..rows).step_by(W) {
             let valid = W.min(rows - start);
             let lanes = self.path_points::<W>(first + start, first + rows);
             let seeds = lanes.map(|(b, _)| self.seeds.key(b));
             if loaded != Some(seeds) {
-                seed_points(chain, &self.seeds, seeds, &mut old);
+                seed_points(chain, &self.seeds, seeds, &mut angles, &mut old);
                 loaded = Some(seeds);
             }
             let target = targets(chain, &self.paths, lanes);
             let out = &mut q.data[start * n..(start + valid) * n];
             let keep = m.is_some();
             let (end, codes) = sweep(chain, &old, target, self.clamp, |k, p, angle| {
-                for i in 0..valid {
-                    out[i * n + k] = angle.0[i];
-                }
+                angles[k] = angle;
                 if keep {
                     new[k] = p;
                 }
             });
+            scatter(&angles, out.chunks_exact_mut(n));
             let measured = m.as_ref().map(|_| {
                 new[n] = end;
                 to_area(chain, manipulability(&new, Wrt::Link))
@@ -283,20 +303,23 @@ impl Job<PathsOut<'_>> for Previous<'_> {
         let paths = status.data.len() / points.max(1);
         let mut old = vec![P::<W>::zero(); n + 1];
         let mut new = vec![P::<W>::zero(); n + 1];
+        let mut angles = vec![F::<W>::splat(0.0); n];
         for start in (0..paths).step_by(W) {
             let valid = W.min(paths - start);
             let lanes = lane_rows::<W>(first + start, first + paths);
-            seed_points(chain, &self.q0, lanes, &mut old);
+            seed_points(chain, &self.q0, lanes, &mut angles, &mut old);
             for point in 0..points {
                 let target = targets(chain, &self.paths, lanes.map(|b| (b, point)));
                 let row = |i: usize| (start + i) * points + point;
                 let (end, codes) = sweep(chain, &old, target, self.clamp, |k, p, angle| {
-                    for i in 0..valid {
-                        q.data[row(i) * n + k] = angle.0[i];
-                    }
+                    angles[k] = angle;
                     new[k] = p;
                 });
                 new[n] = end;
+                let rows = q.data[start * points * n..]
+                    .chunks_exact_mut(points * n)
+                    .map(|path| &mut path[point * n..(point + 1) * n]);
+                scatter(&angles, rows.take(valid));
                 let measured = to_area(chain, manipulability(&new, Wrt::Link));
                 for (i, code) in codes.iter().enumerate().take(valid) {
                     status.data[row(i)] = *code as u8;
@@ -338,14 +361,13 @@ impl Job<Rows<'_, f64>> for Poses<'_> {
         let width = out.width;
         let rows = out.data.len() / width;
         let mut points = vec![P::<W>::zero(); n + 1];
+        let mut lanes_q = vec![F::<W>::splat(0.0); n];
+        let mut coordinates = vec![F::<W>::splat(0.0); 2 * (n + 1)];
         for start in (0..rows).step_by(W) {
             let valid = W.min(rows - start);
             let lanes = lane_rows::<W>(first + start, first + rows);
-            joint_points(
-                chain,
-                |link| F::from_fn(|i| self.q[lanes[i] * n + link]),
-                |k, p| points[k] = p,
-            );
+            gather(&mut lanes_q, |i| &self.q[lanes[i] * n..(lanes[i] + 1) * n]);
+            joint_points(chain, |link| lanes_q[link], |k, p| points[k] = p);
             let out = &mut out.data[start * width..(start + valid) * width];
             match self.output {
                 PoseOutput::Manipulability(wrt) => {
@@ -353,13 +375,12 @@ impl Job<Rows<'_, f64>> for Poses<'_> {
                     out.copy_from_slice(&m.0[..valid]);
                 }
                 PoseOutput::JointPoints => {
-                    let scale = chain.scale();
+                    let scale = F::splat(chain.scale());
                     for (k, p) in points.iter().enumerate() {
-                        for i in 0..valid {
-                            out[i * width + 2 * k] = p.x.0[i] * scale;
-                            out[i * width + 2 * k + 1] = p.y.0[i] * scale;
-                        }
+                        coordinates[2 * k] = p.x * scale;
+                        coordinates[2 * k + 1] = p.y * scale;
                     }
+                    scatter(&coordinates, out.chunks_exact_mut(width));
                 }
             }
         }

@@ -17,13 +17,49 @@ pub(crate) struct F<const W: usize>(pub [f64; W]);
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct M<const W: usize>(pub [u64; W]);
 
+/// `f` of each lane: a plain loop over a fixed-size array, which the compiler turns into vector
+/// instructions (`std::array::from_fn` and `map` go through iterator adapters that it does not
+/// always see through).
+#[inline(always)]
+fn each<const W: usize, T: Copy, R: Copy + Default>(a: [T; W], f: impl Fn(T) -> R) -> [R; W] {
+    let mut out = [R::default(); W];
+    for i in 0..W {
+        out[i] = f(a[i]);
+    }
+    out
+}
+
+/// `f` of each pair of lanes (see [`each`]).
+#[inline(always)]
+fn pairs<const W: usize, T: Copy, U: Copy, R: Copy + Default>(
+    a: [T; W],
+    b: [U; W],
+    f: impl Fn(T, U) -> R,
+) -> [R; W] {
+    let mut out = [R::default(); W];
+    for i in 0..W {
+        out[i] = f(a[i], b[i]);
+    }
+    out
+}
+
+/// Lane `i` is `f(i)` (see [`each`]).
+#[inline(always)]
+fn indexed<const W: usize, R: Copy + Default>(mut f: impl FnMut(usize) -> R) -> [R; W] {
+    let mut out = [R::default(); W];
+    for (i, slot) in out.iter_mut().enumerate() {
+        *slot = f(i);
+    }
+    out
+}
+
 macro_rules! lanewise {
     ($trait:ident, $method:ident, $op:tt) => {
         impl<const W: usize> $trait for F<W> {
             type Output = Self;
             #[inline(always)]
             fn $method(self, other: Self) -> Self {
-                F(std::array::from_fn(|i| self.0[i] $op other.0[i]))
+                F(pairs(self.0, other.0, |a, b| a $op b))
             }
         }
     };
@@ -37,7 +73,7 @@ impl<const W: usize> Neg for F<W> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        F(self.0.map(|x| -x))
+        F(each(self.0, |x| -x))
     }
 }
 
@@ -65,13 +101,13 @@ impl<const W: usize> F<W> {
     /// Lane `i` is `f(i)`.
     #[inline(always)]
     pub fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-        F(std::array::from_fn(f))
+        F(indexed(f))
     }
 
     /// Square root, exactly rounded.
     #[inline(always)]
     pub fn sqrt(self) -> Self {
-        F(self.0.map(f64::sqrt))
+        F(each(self.0, f64::sqrt))
     }
 
     /// `|x|` (clears the sign bit).
@@ -83,33 +119,33 @@ impl<const W: usize> F<W> {
     /// `|self|` with the sign of `sign`.
     #[inline(always)]
     pub fn copysign(self, sign: Self) -> Self {
-        F(std::array::from_fn(|i| {
-            f64::from_bits((self.0[i].to_bits() & !SIGN) | (sign.0[i].to_bits() & SIGN))
+        F(pairs(self.0, sign.0, |x, s| {
+            f64::from_bits((x.to_bits() & !SIGN) | (s.to_bits() & SIGN))
         }))
     }
 
     /// Applies `f` to each lane's bits.
     #[inline(always)]
     pub fn bits_map(self, f: impl Fn(u64) -> u64) -> Self {
-        F(self.0.map(|x| f64::from_bits(f(x.to_bits()))))
+        F(each(self.0, |x| f64::from_bits(f(x.to_bits()))))
     }
 
     /// The mask of lanes where `f(bits)` holds.
     #[inline(always)]
     pub fn bits_test(self, f: impl Fn(u64) -> bool) -> M<W> {
-        M(self.0.map(|x| lane(f(x.to_bits()))))
+        M(each(self.0, |x| lane(f(x.to_bits()))))
     }
 
     /// `self < other` lane by lane.
     #[inline(always)]
     pub fn lt(self, other: Self) -> M<W> {
-        M(std::array::from_fn(|i| lane(self.0[i] < other.0[i])))
+        M(pairs(self.0, other.0, |a, b| lane(a < b)))
     }
 
     /// `self <= other` lane by lane.
     #[inline(always)]
     pub fn le(self, other: Self) -> M<W> {
-        M(std::array::from_fn(|i| lane(self.0[i] <= other.0[i])))
+        M(pairs(self.0, other.0, |a, b| lane(a <= b)))
     }
 
     /// `self > other` lane by lane.
@@ -127,7 +163,7 @@ impl<const W: usize> F<W> {
     /// `self == other` lane by lane.
     #[inline(always)]
     pub fn eq(self, other: Self) -> M<W> {
-        M(std::array::from_fn(|i| lane(self.0[i] == other.0[i])))
+        M(pairs(self.0, other.0, |a, b| lane(a == b)))
     }
 
     /// Lanes that are neither infinite nor NaN.
@@ -162,16 +198,19 @@ impl<const W: usize> M<W> {
     /// Lane `i` is `f(i)`.
     #[inline(always)]
     pub fn from_fn(mut f: impl FnMut(usize) -> bool) -> Self {
-        M(std::array::from_fn(|i| lane(f(i))))
+        M(indexed(|i| lane(f(i))))
     }
 
     /// `if_true` where the mask is set, `if_false` elsewhere.
     #[inline(always)]
     pub fn select(self, if_true: F<W>, if_false: F<W>) -> F<W> {
-        F(std::array::from_fn(|i| {
+        let (t, f) = (if_true.0, if_false.0);
+        let mut out = [0.0; W];
+        for i in 0..W {
             let m = self.0[i];
-            f64::from_bits((if_true.0[i].to_bits() & m) | (if_false.0[i].to_bits() & !m))
-        }))
+            out[i] = f64::from_bits((t[i].to_bits() & m) | (f[i].to_bits() & !m));
+        }
+        F(out)
     }
 
     /// Whether any lane is set (the branch the kernel takes for rare cases).
@@ -197,7 +236,7 @@ impl<const W: usize> BitAnd for M<W> {
     type Output = Self;
     #[inline(always)]
     fn bitand(self, other: Self) -> Self {
-        M(std::array::from_fn(|i| self.0[i] & other.0[i]))
+        M(pairs(self.0, other.0, |a, b| a & b))
     }
 }
 
@@ -205,7 +244,7 @@ impl<const W: usize> BitOr for M<W> {
     type Output = Self;
     #[inline(always)]
     fn bitor(self, other: Self) -> Self {
-        M(std::array::from_fn(|i| self.0[i] | other.0[i]))
+        M(pairs(self.0, other.0, |a, b| a | b))
     }
 }
 
@@ -213,7 +252,7 @@ impl<const W: usize> Not for M<W> {
     type Output = Self;
     #[inline(always)]
     fn not(self) -> Self {
-        M(self.0.map(|m| !m))
+        M(each(self.0, |m| !m))
     }
 }
 

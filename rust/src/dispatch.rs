@@ -109,7 +109,7 @@ pub(crate) fn dispatch<L: Lanes>(path: SimdPath, work: L) -> L::Output {
         },
         #[cfg(target_arch = "x86_64")]
         SimdPath::Avx2 => match pulp::x86::V3::try_new() {
-            Some(simd) => simd.vectorize(move || work.run::<8>()),
+            Some(simd) => simd.vectorize(move || work.run::<4>()),
             None => work.run::<4>(),
         },
         _ => work.run::<4>(),

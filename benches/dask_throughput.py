@@ -5,8 +5,9 @@
 
 A script, not a pytest module. The paper's arm, targets uniform in the square [-16, 16]^2 (about
 31% out of reach, NaN rows) and random seeds, from a fixed seed, written once to one .npy file
-of rows ``(x, y, seed_1 .. seed_5)``; each dask task reads a chunk of rows through a memory map
-(from the page cache after the first round), so a chunk's targets and seeds are on one worker.
+of rows ``(x, y, seed_1 .. seed_5)`` (and the targets alone to a second one, for the shared
+seed); each dask task reads a chunk of rows through a memory map (from the page cache after the
+first round), so a chunk's targets and seeds are on one worker.
 Three measurements, each the best of ``--rounds`` rounds taken in turn (the machine's load
 changes over a run; interleaving gives each the same):
 
@@ -56,6 +57,8 @@ def main(argv=None) -> int:
         # together, so they are on one worker (two files would be read by two tasks, often on
         # two workers, and one of the chunks would cross between them).
         rows = _write(folder / "rows.npy", np.random.default_rng(2026), count, chunk)
+        only_targets = folder / "targets.npy"  # the same targets alone, for the shared seed
+        np.save(only_targets, np.load(rows, mmap_mode="r")[:, :2])
         chunk_mb = chunk * 8 * (2 + 5 + 5) / 2**20 + chunk / 2**20
         print(
             f"{count:.0e} targets, chunks of {chunk:.0e} ({chunk_mb:.0f} MiB in and out with "
@@ -82,8 +85,10 @@ def main(argv=None) -> int:
                 starts = np.cumsum((0,) + table.chunks[0][:-1])
                 want = (np.bincount(reference.status, minlength=3), reference.link_angles[starts])
                 del reference
-                targets = table[:, :2]
-                seeds = Q0 if seeding == "shared" else table[:, 2:]
+                if seeding == "shared":
+                    targets, seeds = _memmapped(da, only_targets, chunk), Q0
+                else:
+                    targets, seeds = table[:, :2], table[:, 2:]
                 result = planarik.dask.solve_batch(LENGTHS, seeds, targets)
                 # Per chunk: the status counts and the first row of angles (every chunk's
                 # task solves all of its rows; only these few numbers leave the worker).

@@ -3,6 +3,9 @@
 Link angles ``q`` (the paper's convention, planarik's default) are absolute: ``q_i`` is link
 ``i``'s angle from the x-axis. Joint angles ``theta`` are relative: ``theta_1 = q_1`` and
 ``theta_k = q_k - q_{k-1}``. Both in radians, last axis the links; NaN rows pass through.
+Masked arrays (``numpy.ma``), and lists holding one, are refused with ``InvalidInputError``
+naming the argument, since the values under the mask would otherwise be used: pass the unmasked
+rows or ``x.filled(value)``.
 """
 
 from __future__ import annotations
@@ -26,7 +29,8 @@ def to_joint_angles(q: np.ndarray) -> np.ndarray:
     theta : (..., n) float64
     """
     q = _angles("q", q)
-    return np.concatenate([q[..., :1], np.diff(q, axis=-1)], axis=-1)
+    with np.errstate(over="ignore", invalid="ignore"):  # angles near DBL_MAX: inf is the answer
+        return np.concatenate([q[..., :1], np.diff(q, axis=-1)], axis=-1)
 
 
 def to_link_angles(theta: np.ndarray) -> np.ndarray:
@@ -41,7 +45,9 @@ def to_link_angles(theta: np.ndarray) -> np.ndarray:
     -------
     q : (..., n) float64
     """
-    return np.cumsum(_angles("theta", theta), axis=-1)
+    theta = _angles("theta", theta)
+    with np.errstate(over="ignore", invalid="ignore"):  # angles near DBL_MAX: inf is the answer
+        return np.cumsum(theta, axis=-1)
 
 
 def _angles(name: str, value: np.ndarray) -> np.ndarray:

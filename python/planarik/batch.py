@@ -3,6 +3,10 @@
 Every function converts its inputs once (float64 C-contiguous arrays pass without a copy),
 releases the GIL for the whole job, and returns new numpy arrays. Bad input raises before any
 work, naming the argument and the first bad index. Results do not depend on ``threads``.
+Masked arrays (``numpy.ma``), and lists holding one, are refused with ``InvalidInputError``
+naming the argument, since the values under the mask would otherwise be used: pass the unmasked
+rows or ``x.filled(value)``. The core reads the inputs in place while the GIL is released: do
+not write to them from another thread until the call returns.
 """
 
 from __future__ import annotations

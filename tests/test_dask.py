@@ -287,6 +287,14 @@ def test_a_nan_is_named_by_its_index_in_the_whole_array(client):
         lambda: planarik.solve_batch(LENGTHS, seeds, TARGETS),
         lambda: pdask.solve_batch(LENGTHS, chunked(seeds), chunked(TARGETS)).status.compute(),
     )
+    paths = RNG.uniform(-10.0, 10.0, (60, 4, 2))
+    paths[47, 2, 0] = np.nan
+    _same_error(
+        lambda: planarik.plan_batch(LENGTHS, SEEDS[:60], paths),
+        lambda: pdask.plan_batch(
+            LENGTHS, chunked(SEEDS[:60], 25), chunked(paths, 25)
+        ).status.compute(),
+    )
     q = RNG.uniform(-1, 1, (40, 50, 5))
     q[33, 41, 2] = np.nan
     _same_error(

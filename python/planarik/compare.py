@@ -1,9 +1,11 @@
 """Compare path-seeding strategies on the same arm and path.
 
 ``compare`` plans one path with every requested seeding (``"initial"``, the paper's proposal, and
-``"previous"``, the Sheng et al. 2006 baseline) and summarises each plan: manipulability in both
-parametrisations, how far and how smoothly the joints move, how well the end effector tracks the
-path, and, for a closed path, how far the joints drift after going round several times.
+``"previous"``, the Sheng et al. 2006 baseline, plain or optimised: ``"initial+link"``,
+``"previous+joint"``, ...) and summarises each plan: manipulability in both parametrisations, how
+far and how smoothly the joints move, how well the end effector tracks the path, the joint
+limits (when there are any), and, for a closed path, how far the joints drift after going round
+several times.
 
 Joint-space metrics use joint angles ``theta`` (``theta_1 = q_1``, ``theta_k = q_k - q_{k-1}``),
 the angles a motor sees, with differences wrapped to ``(-pi, pi]`` so that a step across the
@@ -13,7 +15,7 @@ the angles a motor sees, with differences wrapped to ``(-pi, pi]`` so that a ste
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -21,6 +23,7 @@ import planarik
 
 from ._convert import positive_int
 from .errors import InvalidInputError
+from .objective import check_starts, core_objective
 
 __all__ = [
     "Comparison",
@@ -28,13 +31,21 @@ __all__ = [
     "Summary",
     "compare",
     "is_closed",
+    "limit_violation",
     "repeat_loop",
+    "seeding_label",
     "wrap_angle",
 ]
 
 SEEDINGS = ("initial", "previous")
+OPTIMISATIONS = ("link", "joint", "limits", "objective")
+"""What may follow ``+`` in a seeding name: ``"link"`` and ``"joint"`` maximise that
+manipulability (``Objective("link")``, ``Objective("joint")``), ``"limits"`` keeps the joint
+limits with no objective, ``"objective"`` is the ``objective`` passed to :func:`compare`."""
 # A path is closed when its ends agree to this fraction of the arm's outer reach.
 CLOSED_RTOL = 1e-12
+LIMIT_ATOL = 1e-12
+"""A pose breaks a joint limit when a wrapped joint angle is beyond it by more than this (rad)."""
 
 
 @dataclass(frozen=True)
@@ -42,12 +53,15 @@ class SeedingSummary:
     """Summary of one plan. Angles in radians, lengths in the arm's length units.
 
     Statistics of the manipulability and the joint motion are over the points that have a
-    configuration (status solved or clamped); the end-effector error is over solved points only,
-    since a clamped point is off the path on purpose. A statistic over no points is NaN.
+    configuration (every status but unreachable); the end-effector error is over the points
+    whose pose is on the path (solved, or status 3: outside the limits), since a clamped point
+    is off the path on purpose. A statistic over no points is NaN.
 
     Attributes
     ----------
     seeding : str
+        The seeding's name: ``"initial"``, ``"previous"``, or one of them optimised
+        (``"initial+link"``, ...).
     points, solved, clamped, unreachable : int
         Number of path points, and how many of them have each status.
     manipulability_link_mean, manipulability_link_min, manipulability_link_end : float
@@ -67,6 +81,19 @@ class SeedingSummary:
         going round ``Comparison.loops`` times; None for an open path.
     drift_per_loop : tuple of float
         The same after each loop (empty for an open path).
+    outside_limits : int
+        Points with status 3: in reach, but no pose within the limits found (0 without limits).
+    limits_broken : int or None
+        Points whose pose breaks a joint limit (checked on the wrapped joint angles, beyond
+        :data:`LIMIT_ATOL`), whatever their status; None when the comparison has no limits.
+        The plain seedings ignore the limits, so this is how often they would break them.
+    max_limit_violation : float or None
+        The largest amount a pose is beyond a limit, radians (0 if none is); None without
+        limits.
+    first_step : float
+        Largest ``|delta theta_k|`` from ``q0`` to the first point's configuration: 0 for a
+        plain plan of a path that starts at ``q0``'s end effector, the self-motion an optimised
+        plan makes before it starts (NaN if the first point is unreachable).
     """
 
     seeding: str
@@ -85,6 +112,10 @@ class SeedingSummary:
     max_end_effector_error: float
     drift: float | None
     drift_per_loop: tuple[float, ...]
+    outside_limits: int = 0
+    limits_broken: int | None = None
+    max_limit_violation: float | None = None
+    first_step: float = math.nan
 
     @property
     def counts(self) -> str:
@@ -96,10 +127,14 @@ class Summary(dict):
     """Seeding to its :class:`SeedingSummary`, in the order the seedings were given, with
     :meth:`to_markdown` to print them side by side."""
 
-    def __init__(self, rows: dict, *, loops: int, closed: bool) -> None:
+    def __init__(
+        self, rows: dict, *, loops: int, closed: bool, limits: bool = False, optimised=False
+    ) -> None:
         super().__init__(rows)
         self.loops = loops
         self.closed = closed
+        self.limits = limits
+        self.optimised = optimised
 
     def to_markdown(self, digits: int = 4) -> str:
         """A markdown table, one row per metric and one column per seeding."""
@@ -108,8 +143,9 @@ class Summary(dict):
             "| metric | " + " | ".join(s.seeding for s in cols) + " |",
             "|---|" + "---:|" * len(cols),
         ]
-        for label, field in _markdown_rows(self.loops, self.closed):
-            cells = [_format_cell(getattr(s, field), digits) for s in cols]
+        rows = _markdown_rows(self.loops, self.closed, self.limits, self.optimised)
+        for label, name in rows:
+            cells = [_format_cell(getattr(s, name), digits) for s in cols]
             lines.append(f"| {label} | " + " | ".join(cells) + " |")
         return "\n".join(lines)
 
@@ -137,6 +173,12 @@ class Comparison:
         For a closed path, seeding to its plan of the path repeated ``loops`` times
         (``1 + loops * (M - 1)`` points; loop ``k`` ends at point ``k * (M - 1)``); empty for an
         open path.
+    limits : (n, 2) float64 or None
+        The joint limits the optimised seedings kept (and the summaries check), or None.
+    objectives : dict of str to Objective or None
+        Seeding to the objective it was planned with (None: plain, or limits only).
+    starts : int
+        Starting poses per point of the optimised seedings.
     """
 
     lengths: np.ndarray
@@ -147,13 +189,27 @@ class Comparison:
     plans: dict
     summary: Summary
     loop_plans: dict
+    limits: np.ndarray | None = None
+    objectives: dict = field(default_factory=dict)
+    starts: int = 1
 
     def to_markdown(self, digits: int = 4) -> str:
         """The summary's markdown table (see :meth:`Summary.to_markdown`)."""
         return self.summary.to_markdown(digits)
 
 
-def compare(arm, q0, path, seedings=SEEDINGS, loops=5, *, unreachable="nan") -> Comparison:
+def compare(
+    arm,
+    q0,
+    path,
+    seedings=None,
+    loops=5,
+    *,
+    unreachable="nan",
+    objective=None,
+    limits=None,
+    starts=1,
+) -> Comparison:
     """Plan ``path`` from ``q0`` with each seeding and summarise the plans.
 
     Parameters
@@ -164,45 +220,131 @@ def compare(arm, q0, path, seedings=SEEDINGS, loops=5, *, unreachable="nan") -> 
         Initial configuration, link angles in radians.
     path : (M, 2) float
         End-effector points, e.g. from ``planarik.paths``.
-    seedings : sequence of str, default ("initial", "previous")
-        Seedings to compare, each ``"initial"`` or ``"previous"``, no repeats.
+    seedings : sequence of str, optional
+        Seedings to compare, no repeats. ``"initial"`` and ``"previous"`` are the plain sweep
+        (the paper's method and the Sheng et al. baseline; they ignore any limits).
+        ``"initial+X"`` and ``"previous+X"`` are the same seedings optimised
+        (:class:`planarik.Objective`, with ``limits`` and ``starts``): ``X`` is ``"link"`` or
+        ``"joint"`` (maximise that manipulability), ``"limits"`` (keep the limits, no
+        objective; needs limits) or ``"objective"`` (the ``objective`` given). By default
+        ``("initial", "previous")``, and with an objective or limits also both seedings
+        optimised, named ``+link`` or ``+joint`` for a plain manipulability objective,
+        ``+objective`` for any other, ``+limits`` for limits alone.
     loops : int, default 5
         For a closed path, how many times to go round when measuring drift.
     unreachable : {"nan", "clamp"}, default "nan"
         Passed to ``PlanarArm.plan``.
+    objective : Objective, optional
+        The objective of the ``+objective`` seedings.
+    limits : (n, 2) float, optional
+        Joint limits (radians, on the joint angles; see :class:`planarik.PlanarArm`) kept by the
+        optimised seedings and checked on every plan. Default: the arm's own limits, if any.
+    starts : int, default 1
+        Starting poses per point for the optimised seedings.
 
     Returns
     -------
     Comparison
-        ``drift`` is 0.0 for ``"initial"`` on a closed path: every point is solved from ``q0``,
-        so the same point gives the same configuration on every loop.
+        ``drift`` is 0.0 for ``"initial"`` (plain or optimised) on a closed path: every point is
+        solved from ``q0``, so the same point gives the same configuration on every loop.
     """
-    names = _check_seedings(seedings)
-    n_loops = positive_int("loops", loops)
+    core_objective(objective)  # an objective that is not an Objective is refused first
     if not hasattr(arm, "plan"):
         arm = planarik.PlanarArm(arm)
-    plans = {s: arm.plan(q0, path, seeding=s, unreachable=unreachable) for s in names}
+    lengths = np.array(arm.lengths, dtype=np.float64)
+    own_limits = getattr(arm, "limits", None)
+    if limits is None:
+        limits = own_limits
+    # Plain seedings plan on an arm without limits, optimised ones on one with them: the arm
+    # given, if its limits are those, else one made of its lengths.
+    plain_arm = arm if own_limits is None else planarik.PlanarArm(lengths)
+    limited_arm = arm
+    if limits is not None and (own_limits is None or not np.array_equal(own_limits, limits)):
+        limited_arm = planarik.PlanarArm(lengths, limits=limits)
+    limits = getattr(limited_arm, "limits", None)
+    n_starts = check_starts(starts)
+    n_loops = positive_int("loops", loops)
+    if seedings is None:
+        seedings = _default_seedings(objective, limits)
+    names = _check_seedings(seedings, objective, limits)
+    options = {s: _options(s, objective) for s in names}
+
+    def plan_of(name, points):
+        base, opt, obj = options[name]
+        if opt is None:
+            return plain_arm.plan(q0, points, seeding=base, unreachable=unreachable)
+        return limited_arm.plan(
+            q0, points, seeding=base, unreachable=unreachable, objective=obj, starts=n_starts
+        )
+
+    plans = {s: plan_of(s, path) for s in names}
     first = plans[names[0]]
-    closed = is_closed(first.path, arm.reach[1])
+    closed = is_closed(first.path, plain_arm.reach[1])
+    q_start = np.asarray(q0, dtype=np.float64)
     loop_plans, summary = {}, {}
     for s, plan in plans.items():
         drifts = ()
         if closed:
-            loop_plans[s] = arm.plan(
-                q0, repeat_loop(plan.path, n_loops), seeding=s, unreachable=unreachable
-            )
+            loop_plans[s] = plan_of(s, repeat_loop(plan.path, n_loops))
             drifts = _drift_per_loop(loop_plans[s], plan.path.shape[0], n_loops)
-        summary[s] = _summarise(plan, s, drifts)
+        summary[s] = _summarise(plan, s, drifts, limits, q_start)
+    optimised = any(options[s][1] is not None for s in names)
     return Comparison(
-        lengths=np.array(arm.lengths, dtype=np.float64),
+        lengths=lengths,
         q0=np.array(q0, dtype=np.float64),
         path=first.path,
         closed=closed,
         loops=n_loops,
         plans=plans,
-        summary=Summary(summary, loops=n_loops, closed=closed),
+        summary=Summary(
+            summary, loops=n_loops, closed=closed, limits=limits is not None, optimised=optimised
+        ),
         loop_plans=loop_plans,
+        limits=None if limits is None else np.array(limits),
+        objectives={s: options[s][2] for s in names},
+        starts=n_starts,
     )
+
+
+def seeding_label(seeding, objective=None, limits=False) -> str:
+    """The name :func:`compare` gives ``seeding`` optimised for ``objective`` (with or without
+    limits): ``"initial+link"``, ``"previous+joint"``, ``"initial+objective"`` (an objective
+    with other terms), ``"previous+limits"`` (no objective, limits only)."""
+    if seeding not in SEEDINGS:
+        raise InvalidInputError(f"seeding: expected one of {SEEDINGS}, got {seeding!r}")
+    if objective is None:
+        if not limits:
+            return seeding
+        return f"{seeding}+limits"
+    return f"{seeding}+{_objective_tag(objective)}"
+
+
+def _objective_tag(objective):
+    # Field by field: a dataclass == compares the rest arrays, which is ambiguous.
+    measure = objective.manipulability
+    plain = objective.limit_margin == 0.0 and objective.rest_weight == 0.0
+    if measure is not None and plain and objective.rest is None:
+        return measure
+    return "objective"
+
+
+def _default_seedings(objective, limits):
+    if objective is None and limits is None:
+        return SEEDINGS
+    opt = [seeding_label(s, objective, True) for s in SEEDINGS]
+    return (*SEEDINGS, *opt)
+
+
+def _options(name, objective):
+    """``(base seeding, optimisation or None, Objective or None)`` of a checked name."""
+    base, _, opt = name.partition("+")
+    if not opt:
+        return base, None, None
+    if opt == "limits":
+        return base, opt, None
+    if opt == "objective":
+        return base, opt, objective
+    return base, opt, planarik.Objective(opt)
 
 
 def is_closed(path, reach) -> bool:
@@ -222,12 +364,23 @@ def wrap_angle(x):
 # --- metrics ------------------------------------------------------------------------------------
 
 
-def _summarise(plan, seeding, drifts) -> SeedingSummary:
+def _summarise(plan, seeding, drifts, limits=None, q0=None) -> SeedingSummary:
     status = np.asarray(plan.status)
     has_q = status != planarik.STATUS_UNREACHABLE
     m_link = _manipulability(plan, has_q, "link")
     m_joint = _manipulability(plan, has_q, "joint")
-    steps = wrap_angle(np.diff(np.asarray(plan.joint_angles)[has_q], axis=0))
+    theta = np.asarray(plan.joint_angles)
+    steps = wrap_angle(np.diff(theta[has_q], axis=0))
+    on_path = (status == planarik.STATUS_SOLVED) | (status == planarik.STATUS_OUTSIDE_LIMITS)
+    broken = worst = None
+    if limits is not None:
+        beyond = limit_violation(theta[has_q], limits)
+        broken = int(np.count_nonzero(beyond > LIMIT_ATOL))
+        worst = _stat(np.max, beyond) if beyond.size else 0.0
+    first_step = math.nan
+    if q0 is not None and has_q[0]:
+        start = planarik.to_joint_angles(q0)
+        first_step = float(np.max(np.abs(wrap_angle(theta[0] - start))))
     return SeedingSummary(
         seeding=seeding,
         points=int(status.size),
@@ -242,10 +395,28 @@ def _summarise(plan, seeding, drifts) -> SeedingSummary:
         manipulability_joint_end=float(m_joint[-1]),
         max_joint_step=_stat(np.max, np.abs(steps)),
         joint_path_length=_stat(np.sum, np.linalg.norm(steps, axis=1)),
-        max_end_effector_error=_end_effector_error(plan, status == planarik.STATUS_SOLVED),
+        max_end_effector_error=_end_effector_error(plan, on_path),
         drift=drifts[-1] if drifts else None,
         drift_per_loop=tuple(drifts),
+        outside_limits=int(np.count_nonzero(status == planarik.STATUS_OUTSIDE_LIMITS)),
+        limits_broken=broken,
+        max_limit_violation=worst,
+        first_step=first_step,
     )
+
+
+def limit_violation(theta, limits):
+    """How far each pose is beyond its joint limits: ``(...,)`` radians, 0 within them.
+
+    ``theta`` ``(..., n)`` are joint angles, wrapped to ``(-pi, pi]`` before they are compared
+    with ``limits`` ``(n, 2)`` (lower, upper; infinite for a free side), as the core does.
+    """
+    wrapped = wrap_angle(theta)
+    lim = np.asarray(limits, dtype=np.float64)
+    with np.errstate(invalid="ignore"):  # inf - inf cannot happen: a bound is finite or free
+        below = lim[:, 0] - wrapped
+        above = wrapped - lim[:, 1]
+    return np.max(np.maximum(np.maximum(below, above), 0.0), axis=-1)
 
 
 def _manipulability(plan, has_q, wrt):
@@ -256,13 +427,13 @@ def _manipulability(plan, has_q, wrt):
     return m
 
 
-def _end_effector_error(plan, solved):
-    if not solved.any():
+def _end_effector_error(plan, on_path):
+    if not on_path.any():
         return math.nan
-    q = np.asarray(plan.link_angles)[solved]
+    q = np.asarray(plan.link_angles)[on_path]
     # Recomputed from the angles rather than read from plan.joint_points, so it checks the solve.
     ee = planarik.forward_kinematics(plan.lengths, q)[..., -1, :]
-    err = np.hypot(*(ee - np.asarray(plan.path)[solved]).T)
+    err = np.hypot(*(ee - np.asarray(plan.path)[on_path]).T)
     return _stat(np.max, err)
 
 
@@ -292,21 +463,37 @@ def _stat(fn, values):
 # --- checks and formatting ----------------------------------------------------------------------
 
 
-def _check_seedings(seedings):
+def _check_seedings(seedings, objective=None, limits=None):
     names = (seedings,) if isinstance(seedings, str) else tuple(seedings)
     if not names:
         raise InvalidInputError("seedings must name at least one seeding")
     for s in names:
-        if s not in SEEDINGS:
-            raise InvalidInputError(f"seedings: unknown seeding {s!r}; expected one of {SEEDINGS}")
+        if not isinstance(s, str):
+            raise InvalidInputError(f"seedings: expected names, got {s!r}")
+        base, plus, opt = s.partition("+")
+        if base not in SEEDINGS or (plus and opt not in OPTIMISATIONS):
+            raise InvalidInputError(
+                f"seedings: unknown seeding {s!r}; expected one of {SEEDINGS}, optionally "
+                f"followed by '+' and one of {OPTIMISATIONS}"
+            )
+        if opt == "limits" and limits is None:
+            raise InvalidInputError(f"seedings: {s!r} needs limits (pass limits=)")
+        if opt == "objective" and objective is None:
+            raise InvalidInputError(f"seedings: {s!r} needs an objective (pass objective=)")
     if len(set(names)) != len(names):
         raise InvalidInputError(f"seedings must not repeat a seeding, got {names}")
     return names
 
 
-def _markdown_rows(loops, closed):
-    rows = [
-        ("points solved / clamped / unreachable", "counts"),
+def _markdown_rows(loops, closed, limits=False, optimised=False):
+    rows = [("points solved / clamped / unreachable", "counts")]
+    if limits:
+        rows += [
+            ("points breaking a joint limit", "limits_broken"),
+            ("points with no pose within the limits (status 3)", "outside_limits"),
+            ("largest joint-limit violation (rad)", "max_limit_violation"),
+        ]
+    rows += [
         ("manipulability mean (link)", "manipulability_link_mean"),
         ("manipulability min (link)", "manipulability_link_min"),
         ("manipulability at end (link)", "manipulability_link_end"),
@@ -317,6 +504,8 @@ def _markdown_rows(loops, closed):
         ("joint-space path length (rad)", "joint_path_length"),
         ("largest end-effector error", "max_end_effector_error"),
     ]
+    if optimised:
+        rows.append(("joint step from q0 to the first point (rad)", "first_step"))
     drift_label = f"joint drift after {loops} loops (rad)" if closed else "joint drift (rad)"
     return [*rows, (drift_label, "drift")]
 
@@ -326,6 +515,8 @@ def _format_cell(value, digits):
         return "n/a (open path)"
     if isinstance(value, str):
         return value
+    if isinstance(value, (int, np.integer)):
+        return str(value)
     x = float(value)
     if math.isnan(x):
         return "nan"

@@ -25,6 +25,7 @@ __all__ = [
     "plot_comparison",
     "plot_drift",
     "plot_ellipses",
+    "plot_joint_angles",
     "plot_manipulability",
     "plot_plan",
     "plot_pose",
@@ -37,6 +38,7 @@ WIDE = (6.4, 4.0)
 ARM_COLOR = "C0"
 PATH_COLOR = "C1"
 BAD_COLOR = "C3"
+LIMIT_COLOR = "0.5"
 
 
 def plot_pose(arm_or_lengths, q, ax=None, *, target=None, label="arm", color=ARM_COLOR):
@@ -107,6 +109,8 @@ def plot_plan(plan, ax=None, every=1):
 def plot_manipulability(plans, ax=None, *, wrt="link", show_max=True):
     """Manipulability against path point index for one or more plans (the paper's Fig. 16).
 
+    Points with status 3 (no pose within the joint limits found) are circled in red.
+
     Parameters
     ----------
     plans : dict of str to Plan, or sequence of Plan, or Plan
@@ -125,9 +129,14 @@ def plot_manipulability(plans, ax=None, *, wrt="link", show_max=True):
     if wrt not in ("link", "joint"):
         raise InvalidInputError(f"wrt must be 'link' or 'joint', got {wrt!r}")
     fig, ax = _figure_and_axes(ax, WIDE)
+    marked = False
     for label, plan in labelled.items():
         m = _manipulability(plan, wrt)
         ax.plot(np.arange(m.size), m, "o-", markersize=4, label=label)
+        outside = np.flatnonzero(np.asarray(plan.status) == planarik.STATUS_OUTSIDE_LIMITS)
+        if outside.size:
+            ax.plot(outside, m[outside], **_status3_style(None if marked else STATUS3_LABEL))
+            marked = True
     arms = {tuple(np.asarray(p.lengths).tolist()) for p in labelled.values()}
     if show_max and wrt == "link" and len(arms) == 1:
         top = 0.5 * float(np.sum(np.square(next(iter(arms)))))
@@ -242,7 +251,7 @@ def plot_workspace(arm, path=None, ax=None):
     return fig
 
 
-def plot_comparison(comparison, fig=None, every=None):
+def plot_comparison(comparison, fig=None, every=None, *, joint_angles=None):
     """One panel per seeding's plan above the manipulability of all of them (Figs. 14-16).
 
     Parameters
@@ -253,22 +262,113 @@ def plot_comparison(comparison, fig=None, every=None):
         Drawn into when given (it should be empty); otherwise a new figure.
     every : int, optional
         Passed to ``plot_plan``; by default about a dozen poses per plan.
+    joint_angles : bool, optional
+        Add a row of joint angles along the path (:func:`plot_joint_angles`), with the joint
+        limits shaded. By default, when the comparison has limits.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     names = list(comparison.plans)
+    limits = getattr(comparison, "limits", None)
+    if joint_angles is None:
+        joint_angles = limits is not None
     if fig is None:
-        size = (5.0 * len(names) + 0.5, 9.0)
+        size = (5.0 * len(names) + 0.5, 13.0 if joint_angles else 9.0)
         fig = _pyplot().figure(figsize=size, dpi=100, layout="constrained")
-    axes = fig.subplot_mosaic([names, ["manipulability"] * len(names)], height_ratios=[3, 2])
+    top = fig
+    if joint_angles:
+        top, bottom = fig.subfigures(2, 1, height_ratios=[5, 2.2])
+    axes = top.subplot_mosaic([names, ["manipulability"] * len(names)], height_ratios=[3, 2])
     if every is None:
         every = max(1, math.ceil((len(comparison.path) - 1) / 12))
     for name in names:
-        plot_plan(comparison.plans[name], ax=axes[name], every=every)
+        plan = comparison.plans[name]
+        plot_plan(plan, ax=axes[name], every=every)
+        if name != plan.seeding:  # an optimised seeding: its plan only knows its base seeding
+            axes[name].set_title(f"plan, seeding {name!r} ({len(plan.path)} points)")
     plot_manipulability(comparison.plans, ax=axes["manipulability"])
+    if joint_angles:
+        plot_joint_angles(comparison.plans, limits, fig=bottom)
     return _figure_and_axes(axes["manipulability"], None)[0]
+
+
+def plot_joint_angles(plans, limits=None, fig=None, *, ncols=None):
+    """Joint angles along the path, one panel per joint, with the joint limits shaded.
+
+    Each panel shows ``theta_k`` (``theta_1 = q_1``, ``theta_k = q_k - q_(k-1)``), wrapped to
+    (-180, 180] degrees as the limits compare it, for every plan; the angles outside joint
+    ``k``'s limits are shaded grey, and points with status 3 (no pose within the limits found)
+    are circled in red.
+
+    Parameters
+    ----------
+    plans : dict of str to Plan, or sequence of Plan, or Plan
+    limits : (n, 2) float, optional
+        Lower and upper bounds on the joint angles, radians (+-inf for a free side), e.g.
+        ``arm.limits`` or ``comparison.limits``.
+    fig : matplotlib Figure or SubFigure, optional
+        Drawn into when given (it should be empty); otherwise a new figure.
+    ncols : int, optional
+        Panels per row; by default ``min(n, 5)``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.ticker import MaxNLocator
+
+    labelled = _labelled_plans(plans)
+    n = int(np.asarray(next(iter(labelled.values())).link_angles).shape[-1])
+    lim = None
+    if limits is not None:
+        lim = np.asarray(limits, dtype=np.float64)
+        if lim.shape != (n, 2):
+            raise ShapeError(f"limits must have shape ({n}, 2), got {lim.shape}")
+    cols = min(n, 5) if ncols is None else positive_int("ncols", ncols)
+    rows = math.ceil(n / cols)
+    if fig is None:
+        size = (2.6 * cols + 0.6, 2.3 * rows + 0.6)
+        fig = _pyplot().figure(figsize=size, dpi=100, layout="constrained")
+    axes = np.atleast_1d(fig.subplots(rows, cols, sharex=True, squeeze=False)).ravel()
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    marked = shaded = False
+    for k, ax in enumerate(axes[:n]):
+        if lim is not None:
+            lo, hi = np.degrees(lim[k])
+            for below, above in ((-180.0, lo), (hi, 180.0)):
+                if below < above:  # a bound inside (-180, 180): shade beyond it
+                    label = None if shaded else "outside the limits"
+                    ax.axhspan(below, above, color=LIMIT_COLOR, alpha=0.25, lw=0, label=label)
+                    shaded = True
+        for j, (label, plan) in enumerate(labelled.items()):
+            theta = np.degrees(_wrap(np.asarray(plan.joint_angles)[:, k]))
+            x, y = _break_at_wraps(theta)
+            ax.plot(x, y, "-", color=f"C{j}", lw=1.5, label=label)
+            outside = np.flatnonzero(np.asarray(plan.status) == planarik.STATUS_OUTSIDE_LIMITS)
+            if outside.size:
+                style = _status3_style(None if marked else STATUS3_LABEL)
+                ax.plot(outside, theta[outside], **style)
+                marked = True
+        ax.set_ylim(-180.0, 180.0)
+        ax.set_yticks([-180, -90, 0, 90, 180])
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_title(f"joint {k + 1}", fontsize="medium")
+        ax.grid(alpha=0.3)
+        if k % cols == 0:
+            ax.set_ylabel("θ (degrees)")
+        if k >= n - cols:
+            ax.set_xlabel("path point index")
+    handles, labels = [], []
+    for ax in axes[:n]:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    axes[0].legend(handles, labels, fontsize="x-small", loc="best")
+    return _figure_and_axes(axes[0], None)[0]
 
 
 def plot_drift(comparison, seeding="previous", ax=None):
@@ -394,6 +494,34 @@ def _draw_path(ax, path, status):
     bad = status == planarik.STATUS_UNREACHABLE
     if bad.any():
         ax.plot(*p[bad].T, "x", color=BAD_COLOR, mew=2, ms=8, label="unreachable")
+    outside = status == planarik.STATUS_OUTSIDE_LIMITS
+    if outside.any():
+        ax.plot(*p[outside].T, **_status3_style(STATUS3_LABEL))
+
+
+STATUS3_LABEL = "no pose within the limits (status 3)"
+
+
+def _status3_style(label):
+    return dict(
+        linestyle="none", marker="o", ms=9, mfc="none", mew=1.5, color=BAD_COLOR, label=label
+    )
+
+
+def _wrap(x):
+    """Angles wrapped to (-pi, pi], as the joint limits compare them."""
+    return np.pi - np.mod(np.pi - x, 2.0 * np.pi)
+
+
+def _break_at_wraps(degrees):
+    """A NaN between consecutive values more than 180 degrees apart, so a line does not cross
+    the plot where an angle wraps from 180 to -180."""
+    out = np.asarray(degrees, dtype=np.float64).copy()
+    jumps = np.flatnonzero(np.abs(np.diff(out)) > 180.0)
+    x = np.arange(out.size, dtype=np.float64)
+    if not jumps.size:
+        return x, out
+    return np.insert(x, jumps + 1, jumps + 0.5), np.insert(out, jumps + 1, np.nan)
 
 
 def _finish_spatial(ax, adjustable="datalim"):
@@ -426,7 +554,7 @@ def _animation_frames(plan):
             note = " (unreachable)"
         else:
             arm_line.set_data(plan.joint_points[i][:, 0], plan.joint_points[i][:, 1])
-            note = ""
+            note = " (outside the limits)" if status[i] == planarik.STATUS_OUTSIDE_LIMITS else ""
         trace.set_data(ee[: i + 1, 0], ee[: i + 1, 1])
         # A distinct title per frame also keeps Pillow from merging identical frames.
         ax.set_title(f"seeding {plan.seeding!r}: point {i} of {m - 1}{note}")

@@ -16,6 +16,7 @@ from importlib import resources
 import numpy as np
 
 from .arm import Plan, PlanarArm
+from .objective import Objective
 from .paths import slope_line
 
 SEEDINGS = ("initial", "previous")
@@ -64,6 +65,36 @@ def example(data: dict | None = None) -> Example:
 def plans(ex: Example) -> dict[str, Plan]:
     """Both seedings planned along the example's path."""
     return {seeding: ex.arm.plan(ex.q0, ex.path, seeding=seeding) for seeding in SEEDINGS}
+
+
+LIMIT_DEG = 100.0
+"""The joint limits of the optimised example's second run: +-100 degrees on joints 2-5."""
+
+
+def limits(n: int = 5, degrees: float = LIMIT_DEG) -> np.ndarray:
+    """(n, 2) radians: joint 1 free, ``+-degrees`` on joints 2..n."""
+    bound = np.radians(degrees)
+    return np.array([[-np.inf, np.inf]] + [[-bound, bound]] * (n - 1))
+
+
+def optimised_plans(ex: Example, joint_limits: np.ndarray | None = None) -> dict[str, Plan]:
+    """Both seedings planned along the example's path with the pose of highest link-angle
+    manipulability (``Objective("link")``) at every point, within ``joint_limits`` if given;
+    keyed ``"initial+link"`` and ``"previous+link"``."""
+    arm = ex.arm if joint_limits is None else PlanarArm(ex.arm.lengths, limits=joint_limits)
+    objective = Objective("link")
+    return {
+        f"{seeding}+link": arm.plan(ex.q0, ex.path, seeding=seeding, objective=objective)
+        for seeding in SEEDINGS
+    }
+
+
+def largest_joint_step(link_angles: np.ndarray) -> float:
+    """Largest ``|delta theta_k|`` between consecutive rows of link angles ``(M, n)``, wrapped."""
+    q = np.asarray(link_angles, dtype=np.float64)
+    theta = np.concatenate([q[:, :1], np.diff(q, axis=1)], axis=1)
+    step = np.diff(theta, axis=0)
+    return float(np.abs(np.pi - np.mod(np.pi - step, 2.0 * np.pi)).max())
 
 
 @dataclass(frozen=True)

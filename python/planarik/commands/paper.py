@@ -38,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
     for table in tables:
         print(_format_table(table))
     print(_summary(tables, paper.published_link_errors(data), plans, ex))
+    print("\n" + _optimised_table(ex, plans, data))
     _figures(ex, plans, args.out)
     return 0
 
@@ -105,6 +106,79 @@ def _summary(tables, link_errors, plans: dict[str, Plan], ex: paper.Example) -> 
         f"{m['previous'][-1]:.4f} (published 23.0570, 21.2937)"
     )
     return "\n".join(lines)
+
+
+def _optimised_table(ex: paper.Example, plans: dict[str, Plan], data: dict) -> str:
+    """Table 7 (not in the paper): the path with the pose of highest manipulability at every
+    point, beside the published manipulability and planarik's plain plans."""
+    optimised = paper.optimised_plans(ex)
+    columns = {
+        "initial": np.asarray(data["initial_seeding"]["manipulability"], dtype=float),
+        "previous": np.asarray(data["previous_seeding"]["manipulability"], dtype=float),
+    }
+    steps = {
+        "initial": paper.largest_joint_step(data["initial_seeding"]["q_rad"]),
+        "previous": paper.largest_joint_step(data["previous_seeding"]["q_rad"]),
+    }
+    ours = {**plans, **optimised}
+    for name, plan in ours.items():
+        columns[f"{name} "] = plan.manipulability  # the space keeps planarik's names apart
+        steps[f"{name} "] = paper.largest_joint_step(plan.link_angles)
+    width = 13
+    top = max(0.5 * float(np.sum(np.square(ex.arm.lengths))), 0.0)
+    lines = [
+        "Table 7 (beyond the paper): manipulability (link angles) along the path, with the pose "
+        "optimised",
+        "  published: Tables 3 and 6; plain: planarik's sweep; +link: planarik.Objective('link'),"
+        " the pose of",
+        "  highest manipulability at each point (a local optimum over the exact poses).",
+        f"{'':>9} " + f"{'published':^{2 * width + 1}} " + f"{'planarik, plain':^{2 * width + 1}} "
+        f"{'planarik, optimised':^{2 * width + 1}}",
+        f"{'':>9} " + " ".join(f"{name.strip():>{width}}" for name in columns),
+    ]
+    for i, label in enumerate(ROW_LABELS):
+        lines.append(f"{label:>9} " + " ".join(f"{m[i]:>{width}.4f}" for m in columns.values()))
+    lines.append(f"{'mean':>9} " + " ".join(f"{m.mean():>{width}.4f}" for m in columns.values()))
+    lines.append(
+        f"{'max step':>9} "
+        + " ".join(f"{v:>{width}.4f}" for v in steps.values())
+        + "   (largest joint step, rad)"
+    )
+    lines.append(
+        f"  The maximum over all poses is sum(l^2)/2 = {top:.4f}. Optimised, the first point "
+        "is not q0 itself: the arm first"
+    )
+    first = optimised["initial+link"]
+    jump = np.abs(paper.largest_joint_step(np.vstack([ex.q0, first.link_angles[0]])))
+    lines.append(
+        f"  moves along its self-motion (largest joint change {jump:.4f} rad) to a pose of "
+        f"manipulability {first.manipulability[0]:.4f}."
+    )
+    bounded = paper.optimised_plans(ex, paper.limits(ex.arm.n))
+    worst = max(
+        float(np.abs(bounded[k].manipulability - optimised[k].manipulability).max())
+        for k in optimised
+    )
+    widest = max(
+        float(np.degrees(np.abs(_wrapped(p.joint_angles[:, 1:])).max())) for p in bounded.values()
+    )
+    solved = all(bool((p.status == 0).all()) for p in bounded.values())
+    lines.append(
+        f"  With +-{paper.LIMIT_DEG:g} deg limits on joints 2-5 (joint 1 free): "
+        f"{'every point solved within them' if solved else 'SOME POINTS OUTSIDE THEM'}, "
+        f"largest |theta_2..5| {widest:.1f} deg,"
+    )
+    lines.append(
+        f"  manipulability within {worst:.1e} of the columns above: the limits never bind on "
+        "this path."
+        if worst < 1e-9
+        else f"  manipulability up to {worst:.4f} from the columns above."
+    )
+    return "\n".join(lines)
+
+
+def _wrapped(theta: np.ndarray) -> np.ndarray:
+    return np.pi - np.mod(np.pi - theta, 2.0 * np.pi)
 
 
 def _groups(table: paper.TableComparison):

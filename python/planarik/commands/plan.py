@@ -2,6 +2,8 @@
 
 Prints the comparison as a markdown table on stdout (status lines go to stderr, so the table can
 be redirected on its own), and optionally writes a figure, an animation and the plans. With
+``--objective`` and/or ``--limits-deg`` each seeding is also planned optimised (``initial+link``,
+``previous+joint``, ``initial+limits``, ...: the redundancy resolution of docs/redundancy.md). With
 ``--max-velocity`` and ``--max-acceleration`` it also times each plan (``planarik.retime``),
 prints the durations, writes the timed trajectories (``--trajectory``) and animates the motion at
 real time.
@@ -24,8 +26,9 @@ import planarik
 
 from .. import paths
 from .._files import open_atomically
-from ..compare import compare
+from ..compare import compare, seeding_label
 from ..errors import InvalidInputError, PlanarikError
+from ..objective import Objective
 from ._common import (
     InputFileError,
     check_finite,
@@ -40,6 +43,8 @@ DEFAULT_STEPS = 10
 DEFAULT_FPS = 10.0
 OUT_SUFFIXES = (".csv", ".json", ".npz")
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+OBJECTIVES = {"manipulability": "link", "joint-manipulability": "joint", "none": None}
+MAX_STARTS = 1024
 
 
 def register(subparsers) -> argparse.ArgumentParser:
@@ -54,7 +59,8 @@ def register(subparsers) -> argparse.ArgumentParser:
             "for --waypoints (starts at the first waypoint) and --circle (starts at the point of "
             "the circle in the direction of the end effector)."
         ),
-        epilog="Give negative numbers with '=', e.g. --to=-2,5 or --q0=-1.5,0.3,0.2.",
+        epilog="Give negative numbers with '=', e.g. --to=-2,5, --q0=-1.5,0.3,0.2 or "
+        "--limits-deg=-inf:inf,-100:100,-100:100.",
     )
     p.add_argument("--lengths", type=float_list, required=True, metavar="L1,L2,...")
     q0 = p.add_mutually_exclusive_group(required=True)
@@ -76,6 +82,29 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--seeding", choices=("initial", "previous", "both"), default="both")
     p.add_argument("--loops", type=positive_int, default=5, help="loops for drift (closed path)")
     p.add_argument("--unreachable", choices=("nan", "clamp"), default="nan")
+    redundancy = p.add_argument_group(
+        "redundancy resolution",
+        "Plan each seeding also optimised: among the exact poses of every point, a locally best "
+        "one for --objective, within --limits-deg (columns initial+link, previous+joint, "
+        "initial+limits, ...; docs/redundancy.md). The plain columns stay the paper's sweep.",
+    )
+    redundancy.add_argument(
+        "--objective",
+        choices=tuple(OBJECTIVES),
+        help="maximise the manipulability wrt link angles (the paper's measure) or joint "
+        "angles; 'none' keeps --limits-deg only (default with --limits-deg: none)",
+    )
+    redundancy.add_argument(
+        "--limits-deg",
+        metavar="LO:HI,...",
+        help="joint limits in degrees on the joint angles, one LO:HI per joint (-inf/inf for "
+        "a free side)",
+    )
+    redundancy.add_argument(
+        "--starts",
+        metavar="K",
+        help=f"starting poses per point, 1..{MAX_STARTS} (default 1)",
+    )
     p.add_argument("--plot", metavar="FILE", help="figure of the plans and manipulability")
     p.add_argument("--animate", metavar="FILE", help=".gif or .mp4, one per seeding")
     p.add_argument("--out", metavar="FILE", help="the plans as .csv, .json or .npz")
@@ -126,11 +155,21 @@ def _run(args) -> int:
     start = arm.end_effector(q0)
     if args.fps is not None and not (math.isfinite(args.fps) and args.fps > 0):
         raise InvalidInputError(f"--fps: expected a finite number > 0, got {args.fps:g}")
+    objective, joint_limits, starts = _redundancy(args, arm.n)
     limits = _time_limits(args, arm.n)
     outputs = _check_outputs(args)
     path = _build_path(args, start)
-    seedings = ("initial", "previous") if args.seeding == "both" else (args.seeding,)
-    comparison = compare(arm, q0, path, seedings, args.loops, unreachable=args.unreachable)
+    comparison = compare(
+        arm,
+        q0,
+        path,
+        _seedings(args),
+        args.loops,
+        unreachable=args.unreachable,
+        objective=objective,
+        limits=joint_limits,
+        starts=starts,
+    )
     print(comparison.to_markdown())
     timed = _retimed(comparison, limits, args.dt) if limits is not None else None
     if timed is not None and args.trajectory:
@@ -147,7 +186,7 @@ def _run(args) -> int:
     if args.animate:
         from ..plot import animate
 
-        for seeding, target in _animation_files(outputs["animate"], seedings).items():
+        for seeding, target in _animation_files(outputs["animate"], _seedings(args)).items():
             fps = DEFAULT_FPS if args.fps is None else args.fps
             if timed is None:
                 animate(comparison.plans[seeding], target, fps=fps)
@@ -159,6 +198,77 @@ def _run(args) -> int:
                 )
             _note(f"wrote {target}")
     return 0
+
+
+def _seedings(args):
+    """The seedings to compare: the plain ones of --seeding, then the same optimised."""
+    base = ("initial", "previous") if args.seeding == "both" else (args.seeding,)
+    if args.objective is None and args.limits_deg is None:
+        return base
+    measure = OBJECTIVES[args.objective] if args.objective else None
+    objective = None if measure is None else Objective(measure)
+    optimised = tuple(seeding_label(s, objective, limits=True) for s in base)
+    return (*base, *optimised)
+
+
+def _redundancy(args, n):
+    """``(objective, limits (n, 2) radians or None, starts)`` from the flags, checked."""
+    measure = OBJECTIVES[args.objective] if args.objective else None
+    if args.objective == "none" and args.limits_deg is None:
+        raise InvalidInputError("--objective none (limits only) needs --limits-deg")
+    limits = None if args.limits_deg is None else _parse_limits(args.limits_deg, n)
+    starts = 1
+    if args.starts is not None:
+        if args.objective is None and args.limits_deg is None:
+            raise InvalidInputError("--starts needs --objective or --limits-deg")
+        try:
+            starts = int(args.starts)
+        except ValueError:
+            starts = 0
+        if not 1 <= starts <= MAX_STARTS:
+            raise InvalidInputError(
+                f"--starts: expected an integer in 1..{MAX_STARTS}, got {args.starts!r}"
+            )
+    return (None if measure is None else Objective(measure)), limits, starts
+
+
+def _parse_limits(text, n):
+    """``"LO:HI,LO:HI,..."`` in degrees -> (n, 2) radians; every problem names the flag."""
+    flag = "--limits-deg"
+    parts = text.split(",")
+    if len(parts) != n:
+        raise InvalidInputError(
+            f"{flag}: expected {n} LO:HI pairs (one per joint), got {len(parts)}"
+        )
+    limits = np.empty((n, 2))
+    for k, part in enumerate(parts):
+        bounds = part.split(":")
+        try:
+            if len(bounds) != 2:
+                raise ValueError
+            lo, hi = (float(b) for b in bounds)
+        except ValueError:
+            raise InvalidInputError(
+                f"{flag}: joint {k + 1}: expected LO:HI in degrees (-inf and inf allowed), "
+                f"got {part!r}"
+            ) from None
+        if math.isnan(lo) or math.isnan(hi):
+            raise InvalidInputError(f"{flag}: joint {k + 1}: a bound is NaN: {part!r}")
+        if lo == math.inf or hi == -math.inf:
+            raise InvalidInputError(
+                f"{flag}: joint {k + 1}: the lower bound cannot be inf nor the upper -inf: {part!r}"
+            )
+        if lo > hi:
+            raise InvalidInputError(
+                f"{flag}: joint {k + 1}: lower bound {lo:g} is above upper bound {hi:g}"
+            )
+        if hi - lo > 360.0 and math.isfinite(hi - lo):
+            raise InvalidInputError(
+                f"{flag}: joint {k + 1}: bounds {lo:g}:{hi:g} are more than 360 deg apart "
+                "(use -inf:inf for a free joint)"
+            )
+        limits[k] = np.radians([lo, hi])
+    return limits
 
 
 def _build_path(args, start):
@@ -194,8 +304,7 @@ def _check_outputs(args):
         outputs["plot"] = output_path(args.plot, FIGURE_SUFFIXES, "--plot")
     if args.animate:
         outputs["animate"] = output_path(args.animate, (".gif", ".mp4"), "--animate")
-        seedings = ("initial", "previous") if args.seeding == "both" else (args.seeding,)
-        for target in _animation_files(outputs["animate"], seedings).values():
+        for target in _animation_files(outputs["animate"], _seedings(args)).values():
             output_path(target, (".gif", ".mp4"), "--animate")  # one file per seeding
         if outputs["animate"].suffix.lower() == ".mp4":
             from matplotlib import animation
@@ -363,6 +472,8 @@ def _write_plans(comparison, target, handle):
 
 def _plan_arrays(comparison):
     arrays = {"lengths": comparison.lengths, "q0": comparison.q0, "path": comparison.path}
+    if comparison.limits is not None:
+        arrays["limits"] = comparison.limits
     for s, plan in comparison.plans.items():
         arrays[f"{s}_link_angles"] = plan.link_angles
         arrays[f"{s}_joint_angles"] = plan.joint_angles
@@ -383,7 +494,7 @@ def _plan_json(comparison):
         for s, plan in comparison.plans.items()
     }
     summary = {s: _nan_to_none(asdict(row)) for s, row in comparison.summary.items()}
-    return {
+    data = {
         "lengths": comparison.lengths.tolist(),
         "q0": comparison.q0.tolist(),
         "path": comparison.path.tolist(),
@@ -392,6 +503,12 @@ def _plan_json(comparison):
         "plans": plans,
         "summary": summary,
     }
+    if comparison.limits is not None:
+        # JSON has no infinity: a free side is null.
+        data["limits"] = [
+            [float(v) if math.isfinite(v) else None for v in row] for row in comparison.limits
+        ]
+    return data
 
 
 def _plan_csv(comparison):

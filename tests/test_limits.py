@@ -57,3 +57,23 @@ def test_wrong_shapes_are_refused(shape):
 def test_non_numeric_limits_are_refused():
     with pytest.raises(planarik.InvalidDTypeError, match="limits"):
         planarik.PlanarArm(LENGTHS, limits=[["a", "b"]] * 5)
+
+
+def test_two_finite_bounds_are_an_arc_that_may_cross_pi():
+    arm = planarik.PlanarArm([1.0, 1.0, 1.0], limits=[[-INF, INF], [3.0, 3.5], [-0.5, 0.5]])
+    # theta_2 = -3.0 is 3.28 on the circle: inside [3.0, 3.5]; theta_2 = 2.9 is outside.
+    inside = np.cumsum([0.2, -3.0, 0.1])
+    sol = arm.solve(arm.end_effector(inside), inside)
+    assert sol.status == 0
+    np.testing.assert_allclose(sol.link_angles, inside, atol=1e-12)
+    q = planarik.solve_batch(arm.lengths, inside, [arm.end_effector(inside)], limits=arm.limits)
+    assert q.status[0] == 0
+
+
+def test_unaligned_float64_input_is_copied_not_refused():
+    buffer = np.frombuffer(bytearray(8 * 10 + 3), np.float64, count=10, offset=3).reshape(5, 2)
+    assert not buffer.flags.aligned
+    result = planarik.solve_batch(LENGTHS, np.zeros(5), buffer)
+    np.testing.assert_array_equal(
+        result.status, planarik.solve_batch(LENGTHS, np.zeros(5), np.zeros((5, 2))).status
+    )

@@ -37,7 +37,7 @@ def as_float_array(name: str, value: Any) -> np.ndarray:
     if isinstance(value, np.ndarray):
         if isinstance(value, MaskedArray):
             raise _masked(name)
-        if value.dtype == np.float64 and value.flags.c_contiguous:
+        if value.dtype == np.float64 and value.flags.c_contiguous and value.flags.aligned:
             return value
     elif isinstance(value, (list, tuple)) and _holds_masked(value):
         raise _masked(name)
@@ -47,10 +47,11 @@ def as_float_array(name: str, value: Any) -> np.ndarray:
         raise ShapeError(f"{name}: cannot be read as a rectangular array ({error})") from None
     if array.dtype.kind not in _NUMERIC_KINDS:
         raise InvalidDTypeError(f"{name}: expected a real numeric array, got dtype {array.dtype}")
+    # Aligned too: the core reads doubles in place (a buffer at an odd offset gets a copy).
     if array.dtype.itemsize > 8 and array.dtype.kind == "f":  # long double: may overflow
         with np.errstate(over="ignore"):  # to inf, which the core refuses naming the entry
-            return np.asarray(array, dtype=np.float64, order="C")
-    return np.asarray(array, dtype=np.float64, order="C")
+            return np.require(array, np.float64, ["C_CONTIGUOUS", "ALIGNED"])
+    return np.require(array, np.float64, ["C_CONTIGUOUS", "ALIGNED"])
 
 
 def _masked(name: str) -> InvalidInputError:

@@ -77,6 +77,24 @@ class Plan:
         return len(self.path)
 
 
+def limit_violations(theta: np.ndarray, limits: np.ndarray) -> np.ndarray:
+    """How far each joint angle of ``theta`` (..., n) is outside ``limits`` (n, 2), radians.
+
+    Two finite bounds less than 2 pi apart are an arc from ``lower`` counter-clockwise to
+    ``upper``; with one infinite bound the angle wrapped to (-pi, pi] is compared with the other.
+    """
+    lower, upper = limits[:, 0], limits[:, 1]
+    wrapped = np.angle(np.exp(1j * theta))
+    with np.errstate(invalid="ignore"):  # inf - inf on free joints, masked below
+        span = upper - lower
+        past = np.mod(theta - lower, 2 * np.pi)
+        arc = np.where(past <= span, 0.0, np.minimum(past - span, 2 * np.pi - past))
+        one_sided = np.maximum(np.maximum(lower - wrapped, wrapped - upper), 0.0)
+    two_sided = np.isfinite(lower) & np.isfinite(upper)
+    result = np.where(two_sided, np.where(span >= 2 * np.pi, 0.0, arc), one_sided)
+    return np.where(np.isinf(lower) & np.isinf(upper), 0.0, result)
+
+
 def _read_only(array: np.ndarray) -> np.ndarray:
     array.flags.writeable = False
     return array
@@ -90,9 +108,11 @@ class PlanarArm:
     lengths : (n,) float64
         Link lengths, all > 0.
     limits : (n, 2) float64, optional
-        Lower and upper bounds on the joint angles, radians, compared after wrapping the angle
-        to (-pi, pi]; +-inf for a free side. NaN, lower > upper or a span over 2 pi is refused
-        naming the entry. Kept as :attr:`limits`.
+        Lower and upper bounds on the joint angles, radians: two finite bounds are an arc of
+        the circle from ``lower`` counter-clockwise to ``upper`` (``[3.0, 3.5]`` crosses pi);
+        with one infinite bound the angle wrapped to (-pi, pi] is compared with the other.
+        NaN, lower > upper or a span over 2 pi is refused naming the entry. Kept as
+        :attr:`limits`.
     joint_offsets : (n,) float64, optional, keyword-only
         Constant angle offsets, radians: with ``joint_signs``, how the arm's joint angles relate
         to a robot's joint positions, ``theta_k = sign_k * position_k + offset_k`` (what a URDF
@@ -154,8 +174,9 @@ class PlanarArm:
         """(n, 2) float64, read-only: lower and upper bounds on the joint angles, or None.
 
         Joint k is within its limits when its joint angle (``theta_1 = q_1``,
-        ``theta_k = q_k - q_(k-1)``), wrapped to (-pi, pi], lies in ``[lower, upper]``; an
-        infinite bound leaves that side free.
+        ``theta_k = q_k - q_(k-1)``) lies on the arc from ``lower`` counter-clockwise to
+        ``upper``; an infinite bound leaves that side free (the other is compared with the
+        angle wrapped to (-pi, pi]).
         """
         return self._limits
 
@@ -253,14 +274,14 @@ class PlanarArm:
     def _limit_error(self, q: np.ndarray) -> JointLimitError:
         """The error for a pose ``q`` that breaks the arm's limits: the worst joint named."""
         assert self._limits is not None
-        theta = np.angle(np.exp(1j * to_joint_angles(q)))  # wrapped to (-pi, pi]
-        lower, upper = self._limits[:, 0], self._limits[:, 1]
-        broken = np.maximum(np.maximum(lower - theta, theta - upper), 0.0)
+        theta = to_joint_angles(q)
+        broken = limit_violations(theta, self._limits)
         joint = int(np.argmax(broken))
+        lower, upper = self._limits[joint]
         return JointLimitError(
             f"target: no pose within the joint limits found; the nearest breaks joint {joint} "
-            f"(theta {theta[joint]:.6g} rad outside [{lower[joint]:.6g}, {upper[joint]:.6g}] "
-            f"by {broken[joint]:.3g} rad)",
+            f"(theta {np.angle(np.exp(1j * theta[joint])):.6g} rad outside "
+            f"[{lower:.6g}, {upper:.6g}] by {broken[joint]:.3g} rad)",
             joint,
             float(broken[joint]),
         )

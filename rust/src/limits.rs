@@ -6,8 +6,10 @@ use std::f64::consts::{PI, TAU};
 
 /// Validated joint limits of an arm of `n` links, radians.
 ///
-/// Joint `k` is within its limits when its angle, wrapped to `(-pi, pi]`, lies in
-/// `[lower, upper]`; an infinite bound leaves that side free.
+/// Two finite bounds are an arc of the circle, from `lower` counter-clockwise to `upper`: joint
+/// `k` is within them when some `theta_k + 2 pi j` lies in `[lower, upper]`, so `[3.0, 3.5]`
+/// crosses `pi` and `[-pi, pi]` is the whole circle. With one infinite bound, the angle wrapped
+/// to `(-pi, pi]` is compared with the finite one; with two, the joint is free.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Limits {
     /// `(lower, upper)` per joint.
@@ -22,6 +24,8 @@ impl Limits {
     /// let limits = Limits::new(2, &[f64::NEG_INFINITY, f64::INFINITY, -1.0, 1.0]).unwrap();
     /// assert!(limits.within(1, 0.5) && !limits.within(1, 2.0) && limits.within(0, 9.0));
     /// assert!(limits.within(1, 0.5 + 2.0 * std::f64::consts::PI)); // wrapped first
+    /// let across = Limits::new(1, &[3.0, 3.5]).unwrap(); // an arc across pi
+    /// assert!(across.within(0, -3.0) && !across.within(0, 2.9));
     /// assert!(Limits::new(2, &[0.0, 1.0, 1.0, 0.0]).is_err()); // lower > upper
     /// ```
     pub fn new(n: usize, data: &[f64]) -> Result<Self> {
@@ -67,12 +71,61 @@ impl Limits {
         self.bounds[k]
     }
 
-    /// How far joint angle `theta` of joint `k` (0-based), wrapped to `(-pi, pi]`, is outside
-    /// its bounds, radians (0 within them).
+    /// How far joint angle `theta` of joint `k` (0-based) is outside its bounds, radians (0
+    /// within them).
     pub fn violation(&self, k: usize, theta: f64) -> f64 {
+        self.excess(k, theta, 0.0).abs()
+    }
+
+    /// By how much `theta` is past joint `k`'s bounds moved `inward` (at most a quarter of the
+    /// span): positive past the upper one, negative short of the lower one (the nearer of the
+    /// two along the circle), 0 within them. `theta - excess` is the nearest angle within.
+    pub(crate) fn excess(&self, k: usize, theta: f64, inward: f64) -> f64 {
         let (lower, upper) = self.bounds[k];
-        let wrapped = wrap(theta);
-        (lower - wrapped).max(wrapped - upper).max(0.0)
+        match (lower.is_finite(), upper.is_finite()) {
+            (false, false) => 0.0,
+            (true, true) => {
+                let span = upper - lower;
+                if span >= TAU {
+                    return 0.0;
+                }
+                let inward = inward.min(0.25 * span);
+                let (start, width) = (lower + inward, span - 2.0 * inward);
+                let past = (theta - start).rem_euclid(TAU); // along the arc, [0, 2 pi)
+                if past <= width {
+                    0.0
+                } else if past - width <= TAU - past {
+                    past - width
+                } else {
+                    past - TAU
+                }
+            }
+            (true, false) => (wrap(theta) - (lower + inward)).min(0.0),
+            (false, true) => (wrap(theta) - (upper - inward)).max(0.0),
+        }
+    }
+
+    /// How far joint `k` at `theta` (within its bounds) may turn down and up before it meets
+    /// one, radians (infinite on a free side).
+    pub(crate) fn room(&self, k: usize, theta: f64) -> (f64, f64) {
+        let (lower, upper) = self.bounds[k];
+        match (lower.is_finite(), upper.is_finite()) {
+            (true, true) if upper - lower < TAU => {
+                let past = (theta - lower).rem_euclid(TAU).min(upper - lower);
+                (past, upper - lower - past)
+            }
+            (true, true) => (f64::INFINITY, f64::INFINITY),
+            _ => (wrap(theta) - lower, upper - wrap(theta)),
+        }
+    }
+
+    /// The signed offset of `theta` from the middle of joint `k`'s arc over half its span, for
+    /// joints with two finite bounds less than `2 pi` apart (0 in the middle, +-1 at a bound).
+    pub(crate) fn centred(&self, k: usize, theta: f64) -> Option<(f64, f64)> {
+        let (lower, upper) = self.bounds[k];
+        let half = 0.5 * (upper - lower);
+        (half.is_finite() && half > 0.0 && 2.0 * half < TAU)
+            .then(|| (wrap(theta - (lower + half)) / half, half))
     }
 
     /// Whether joint `k` (0-based) at `theta` is within its limits.

@@ -120,14 +120,11 @@ impl Goal for Scored<'_> {
         if let (Some(limits), true) = (self.limits, self.objective.limit_margin > 0.0) {
             let weight = self.objective.limit_margin;
             for k in 0..q.len() {
-                let (lower, upper) = limits.bounds(k);
-                let half = 0.5 * (upper - lower);
-                if !(half.is_finite() && half > 0.0) {
-                    continue; // one-sided, free or fixed: no centre to keep away from the bounds
+                // One-sided, free or fixed joints have no centre to keep away from the bounds.
+                if let Some((off, half)) = limits.centred(k, joint_angle(q, k)) {
+                    value -= weight * off * off;
+                    add_joint_derivative(g, k, -weight * 2.0 * off / half);
                 }
-                let off = (wrap(joint_angle(q, k)) - 0.5 * (lower + upper)) / half;
-                value -= weight * off * off;
-                add_joint_derivative(g, k, -weight * 2.0 * off / half);
             }
         }
         if let (Some(rest), true) = (&self.objective.rest, self.objective.rest_weight > 0.0) {
@@ -167,20 +164,10 @@ pub(crate) fn violation_inside(limits: &Limits, margin: f64, q: &[f64], g: &mut 
     g.fill(0.0);
     let mut total = 0.0;
     for k in 0..q.len() {
-        let (lower, upper) = limits.bounds(k);
-        let inward = if margin > 0.0 && upper > lower {
-            margin.min(0.25 * (upper - lower))
-        } else {
-            0.0
-        };
-        let wrapped = wrap(joint_angle(q, k));
-        let (below, above) = (lower + inward - wrapped, wrapped - (upper - inward));
-        if below > 0.0 {
-            total += below * below;
-            add_joint_derivative(g, k, -2.0 * below);
-        } else if above > 0.0 {
-            total += above * above;
-            add_joint_derivative(g, k, 2.0 * above);
+        let excess = limits.excess(k, joint_angle(q, k), margin);
+        if excess != 0.0 {
+            total += excess * excess;
+            add_joint_derivative(g, k, 2.0 * excess);
         }
     }
     total

@@ -14,7 +14,7 @@ use crate::chain::{Chain, Vec2};
 use crate::engine::single;
 use crate::kernel::{joint_points, sweep, Status};
 use crate::lanes::{F, P};
-use crate::limits::{wrap, Limits};
+use crate::limits::Limits;
 use crate::objective::{
     joint_angles, violation_inside, violation_of, Goal, Nearest, Objective, Scored,
 };
@@ -349,14 +349,9 @@ impl<'a> Problem<'a> {
         joint_angles(q, &mut self.theta);
         let mut first: Option<(usize, f64)> = None;
         for k in (0..q.len()).filter(|&k| !fixed[k]) {
-            let (lower, upper) = limits.bounds(k);
-            let wrapped = wrap(self.theta[k]);
+            let (down, up) = limits.room(k, self.theta[k]);
             let push = direction[k] - if k > 0 { direction[k - 1] } else { 0.0 };
-            let room = if push > 0.0 {
-                upper - wrapped
-            } else {
-                wrapped - lower
-            };
+            let room = if push > 0.0 { up } else { down };
             if push != 0.0 && room.is_finite() {
                 let at = (room - SAFETY).max(0.0) / push.abs();
                 if first.is_none_or(|(_, best)| at < best) {
@@ -383,13 +378,8 @@ impl<'a> Problem<'a> {
             without[k] = false;
             let direction = Constraints::new(self.chain, q, &without).project(g);
             let push = direction[k] - if k > 0 { direction[k - 1] } else { 0.0 };
-            let (lower, upper) = limits.bounds(k);
-            let wrapped = wrap(self.theta[k]);
-            let inward = if upper - wrapped < wrapped - lower {
-                -push
-            } else {
-                push
-            };
+            let (down, up) = limits.room(k, self.theta[k]);
+            let inward = if up < down { -push } else { push };
             if inward > 0.0 && best.is_none_or(|(_, b)| inward > b) {
                 best = Some((k, inward));
             }
@@ -470,7 +460,7 @@ impl<'a> Problem<'a> {
         });
     }
 
-    /// Clamps the joint angles of `q` into the limits (wrapped).
+    /// Moves each joint angle of `q` outside the limits to the nearest angle within them.
     fn clamp(&mut self, q: &mut [f64]) {
         let Some(limits) = self.limits else {
             return;
@@ -478,15 +468,8 @@ impl<'a> Problem<'a> {
         joint_angles(q, &mut self.theta);
         let mut sum = 0.0;
         for (k, slot) in q.iter_mut().enumerate() {
-            let (lower, upper) = limits.bounds(k);
             // A hair inside, so that rounding in the sweep that follows cannot push it out.
-            let (lower, upper) = if upper - lower > 4.0 * SAFETY {
-                (lower + SAFETY, upper - SAFETY)
-            } else {
-                (lower, upper)
-            };
-            let wrapped = wrap(self.theta[k]);
-            sum += self.theta[k] + (wrapped.clamp(lower, upper) - wrapped);
+            sum += self.theta[k] - limits.excess(k, self.theta[k], SAFETY);
             *slot = sum;
         }
     }

@@ -160,9 +160,10 @@ def quality_paper(slsqp_starts):
     ex = paper_example()
     lengths = ex.arm.lengths
     rng = np.random.default_rng(8)
-    rows = []
+    rows, detail = [], {}
     for wrt in ("link", "joint"):
         ref = np.array([slsqp_best(lengths, t, wrt, slsqp_starts, rng)[0] for t in ex.path])
+        detail[wrt, "SLSQP best"] = np.exp(ref)
         runs = {
             "initial": ex.arm.plan(ex.q0, ex.path, objective=Objective(wrt)).link_angles,
             "previous": ex.arm.plan(
@@ -176,7 +177,8 @@ def quality_paper(slsqp_starts):
             # manipulability ratio = exp(log m - log m_ref)
             ratio = np.exp(log_manipulability(lengths, q, wrt) - ref)
             rows.append((wrt, name, len(ex.path), int((ratio >= 1 - WITHIN).sum()), ratio))
-    return rows
+            detail[wrt, name] = np.exp(log_manipulability(lengths, q, wrt))
+    return rows, detail
 
 
 def quality_random(targets, slsqp_starts):
@@ -402,9 +404,13 @@ def main(argv=None) -> int:
         print(f"  paper's path (11 points), SLSQP best of {slsqp_starts} random starts per point")
         print(f"  {'measure':<8} {'planarik run':<16} {'within':>8} {'worst ratio':>12}")
         worst_paper = {}
-        for wrt, name, total, within, ratio in quality_paper(slsqp_starts):
+        paper_rows, detail = quality_paper(slsqp_starts)
+        for wrt, name, total, within, ratio in paper_rows:
             print(f"  {wrt:<8} {name:<16} {within:>4}/{total:<3} {ratio.min():>12.6f}")
             worst_paper.setdefault(wrt, []).append((within == total, name, ratio.min()))
+        print("  manipulability per path point:")
+        for (wrt, name), values in detail.items():
+            print(f"    {wrt:<6} {name:<15} " + " ".join(f"{v:8.4f}" for v in values))
         for wrt, runs in worst_paper.items():
             default = [r for r in runs if r[1] in ("initial", "previous")]
             ok = all(r[0] for r in default)

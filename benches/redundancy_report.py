@@ -62,7 +62,8 @@ def joint_angles(q):
 
 
 def limit_violation(q, limits):
-    """(...,) how far each pose's wrapped joint angles are beyond ``limits``, radians."""
+    """(...,) how far each pose's wrapped joint angles are beyond ``limits``, radians (for
+    bounds within [-pi, pi], as here, the same as the core's reading of two bounds as an arc)."""
     theta = np.angle(np.exp(1j * joint_angles(q)))
     return np.maximum(np.maximum(limits[:, 0] - theta, theta - limits[:, 1]), 0.0).max(-1)
 

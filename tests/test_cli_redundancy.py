@@ -47,6 +47,9 @@ def numpy_end_effector(q):
 
 
 def numpy_violation(q, limits):
+    """Largest distance of a wrapped joint angle beyond limits within (-pi, pi] (the flags of
+    these tests give no arc across pi, where the two readings of the limits agree)."""
+    assert (np.abs(limits[np.isfinite(limits)]) <= np.pi).all()
     theta = np.concatenate([q[..., :1], np.diff(q, axis=-1)], axis=-1)
     theta = np.angle(np.exp(1j * theta))
     return np.maximum(np.maximum(limits[:, 0] - theta, theta - limits[:, 1]), 0.0).max(-1)
@@ -105,6 +108,19 @@ def test_starts_and_limits_write_json_with_null_for_a_free_side(tmp_path, capsys
     assert numpy_violation(q, LIMITS_45_RAD).max() <= 1e-12
     assert np.abs(numpy_end_effector(q) - np.array(data["path"])).max() <= 1e-12 * 15
     assert data["summary"]["previous+link"]["limits_broken"] == 0
+
+
+def test_an_arc_across_180_degrees_is_accepted(tmp_path, capsys):
+    out = tmp_path / "plan.npz"
+    argv = [*LINE, "--limits-deg=120:220,-inf:-40,-60:60,-60:60,-60:60", "--out", str(out)]
+    assert main([*argv, "--objective", "manipulability"]) == 0
+    _, rows = _table(capsys.readouterr().out)
+    assert rows["points breaking a joint limit"][2:] == ["0", "0"]
+    with np.load(out) as data:
+        np.testing.assert_allclose(data["limits"][0], np.radians([120, 220]))
+        q = data["previous+link_link_angles"]
+        theta_1 = np.degrees(np.mod(q[:, 0], 2 * np.pi))  # in 120..220 read on [0, 360)
+        assert ((theta_1 >= 120 - 1e-9) & (theta_1 <= 220 + 1e-9)).all()
 
 
 def test_no_pose_within_the_limits_is_counted_as_status_3(tmp_path, capsys):

@@ -30,6 +30,9 @@ def limits_deg(*pairs):
 TIGHT = limits_deg((-np.inf, np.inf), *[(-45, 45)] * 4)
 #: +-5 deg on joints 2-5: no pose reaches the paper's line (it needs the arm bent further).
 IMPOSSIBLE = limits_deg((-np.inf, np.inf), *[(-5, 5)] * 4)
+#: Joint 1 on an arc across 180 deg (120..220 deg, the paper's theta_1 is 150 to 134 deg),
+#: joint 2 below -40 only, joints 3-5 within +-60.
+ARC = limits_deg((120, 220), (-np.inf, -40), *[(-60, 60)] * 3)
 
 
 def numpy_end_effector(lengths, q):
@@ -49,9 +52,21 @@ def wrapped(x):
 
 
 def numpy_violation(q, limits):
-    theta = wrapped(numpy_joint_angles(q))
-    beyond = np.maximum(limits[:, 0] - theta, theta - limits[:, 1])
-    return np.maximum(beyond, 0.0).max(axis=-1)
+    """Largest distance of a joint angle from its limits: two finite bounds are the arc from
+    lower counter-clockwise to upper, one infinite bound compares the wrapped angle."""
+    theta = numpy_joint_angles(q)
+    lo, hi = limits[:, 0], limits[:, 1]
+    out = np.zeros(theta.shape)
+    for k in range(theta.shape[-1]):
+        t = theta[..., k]
+        if np.isfinite(lo[k]) and np.isfinite(hi[k]):
+            inside = np.mod(t - lo[k], 2 * np.pi) <= hi[k] - lo[k]
+            nearest = np.minimum(np.abs(wrapped(t - lo[k])), np.abs(wrapped(t - hi[k])))
+            out[..., k] = np.where(inside, 0.0, nearest)
+        else:
+            w = wrapped(t)
+            out[..., k] = np.maximum(np.maximum(lo[k] - w, w - hi[k]), 0.0)
+    return out.max(axis=-1)
 
 
 @pytest.fixture(scope="module")
@@ -226,11 +241,26 @@ def test_no_pose_within_the_limits_is_status_3_and_still_on_the_path(arm, line):
     assert math.isfinite(row.manipulability_link_mean)
 
 
-def test_limit_violation_matches_numpy():
+@pytest.mark.parametrize("limits", [TIGHT, IMPOSSIBLE, ARC], ids=["tight", "impossible", "arc"])
+def test_limit_violation_matches_numpy(limits):
     rng = np.random.default_rng(4)
-    q = rng.uniform(-4, 4, (200, 5))
+    q = rng.uniform(-4, 4, (500, 5))
     theta = numpy_joint_angles(q)
-    np.testing.assert_allclose(limit_violation(theta, TIGHT), numpy_violation(q, TIGHT), atol=1e-14)
+    np.testing.assert_allclose(
+        limit_violation(theta, limits), numpy_violation(q, limits), atol=1e-12
+    )
+
+
+def test_limits_on_an_arc_across_pi_are_kept(arm, line):
+    result = compare(arm, PAPER_Q0, line, objective=Objective(), limits=ARC)
+    for name, plan in result.plans.items():
+        beyond = numpy_violation(plan.link_angles, ARC)
+        assert result.summary[name].limits_broken == int(np.count_nonzero(beyond > 1e-12))
+        if "+" in name:
+            assert beyond.max() <= 1e-12 and (plan.status == 0).all()
+    # The plain poses keep joint 2 (theta_2 from -60 to -43 deg): only its upper side is bounded.
+    theta = numpy_joint_angles(result.plans["initial"].link_angles)
+    assert (theta[:, 1] <= np.radians(-40)).all()
 
 
 # --- closed paths ---------------------------------------------------------------------------------

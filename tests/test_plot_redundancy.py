@@ -68,6 +68,17 @@ def test_joint_angles_shade_what_is_outside_each_joints_limits(line):
     fig.canvas.draw()
 
 
+def test_an_arc_across_180_degrees_is_shaded_as_one_band(line):
+    # Joint 1 within 120..220 deg (across 180), joint 2 within -200..100 (from 160 round to 100).
+    limits = np.radians([[120, 220], [-200, 100], [-180, 180], [-np.inf, np.inf], [-90, 90]])
+    fig = plot.plot_joint_angles(compare(LENGTHS, Q0, line).plans, limits)
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert _spans(axes[0]) == [(-140.0, 120.0)]
+    assert _spans(axes[1]) == [(100.0, 160.0)]
+    assert _spans(axes[2]) == [] and _spans(axes[3]) == []  # the whole circle, free
+    assert _spans(axes[4]) == [(-180.0, -90.0), (90.0, 180.0)]
+
+
 def test_a_comparison_with_limits_adds_the_joint_angle_row(line):
     comparison = compare(LENGTHS, Q0, line, objective=Objective(), limits=LIMITS)
     fig = plot.plot_comparison(comparison)

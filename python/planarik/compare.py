@@ -22,6 +22,7 @@ import numpy as np
 import planarik
 
 from ._convert import positive_int
+from .arm import limit_violations
 from .errors import InvalidInputError
 from .objective import check_starts, core_objective
 
@@ -45,7 +46,7 @@ limits with no objective, ``"objective"`` is the ``objective`` passed to :func:`
 # A path is closed when its ends agree to this fraction of the arm's outer reach.
 CLOSED_RTOL = 1e-12
 LIMIT_ATOL = 1e-12
-"""A pose breaks a joint limit when a wrapped joint angle is beyond it by more than this (rad)."""
+"""A pose breaks a joint limit when a joint angle is beyond it by more than this (radians)."""
 
 
 @dataclass(frozen=True)
@@ -84,7 +85,7 @@ class SeedingSummary:
     outside_limits : int
         Points with status 3: in reach, but no pose within the limits found (0 without limits).
     limits_broken : int or None
-        Points whose pose breaks a joint limit (checked on the wrapped joint angles, beyond
+        Points whose pose breaks a joint limit (checked as the core does, by more than
         :data:`LIMIT_ATOL`), whatever their status; None when the comparison has no limits.
         The plain seedings ignore the limits, so this is how often they would break them.
     max_limit_violation : float or None
@@ -408,15 +409,14 @@ def _summarise(plan, seeding, drifts, limits=None, q0=None) -> SeedingSummary:
 def limit_violation(theta, limits):
     """How far each pose is beyond its joint limits: ``(...,)`` radians, 0 within them.
 
-    ``theta`` ``(..., n)`` are joint angles, wrapped to ``(-pi, pi]`` before they are compared
-    with ``limits`` ``(n, 2)`` (lower, upper; infinite for a free side), as the core does.
+    ``theta`` ``(..., n)`` are joint angles and ``limits`` ``(n, 2)`` their bounds, compared as
+    the core does: two finite bounds are the arc from ``lower`` counter-clockwise to ``upper``,
+    one infinite bound leaves that side free and the other is compared with the angle wrapped to
+    ``(-pi, pi]`` (see :attr:`planarik.PlanarArm.limits`).
     """
-    wrapped = wrap_angle(theta)
-    lim = np.asarray(limits, dtype=np.float64)
-    with np.errstate(invalid="ignore"):  # inf - inf cannot happen: a bound is finite or free
-        below = lim[:, 0] - wrapped
-        above = wrapped - lim[:, 1]
-    return np.max(np.maximum(np.maximum(below, above), 0.0), axis=-1)
+    theta = np.asarray(theta, dtype=np.float64)
+    per_joint = limit_violations(theta, np.asarray(limits, dtype=np.float64))
+    return np.max(per_joint, axis=-1, initial=0.0)
 
 
 def _manipulability(plan, has_q, wrt):

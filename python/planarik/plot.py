@@ -298,9 +298,9 @@ def plot_joint_angles(plans, limits=None, fig=None, *, ncols=None):
     """Joint angles along the path, one panel per joint, with the joint limits shaded.
 
     Each panel shows ``theta_k`` (``theta_1 = q_1``, ``theta_k = q_k - q_(k-1)``), wrapped to
-    (-180, 180] degrees as the limits compare it, for every plan; the angles outside joint
-    ``k``'s limits are shaded grey, and points with status 3 (no pose within the limits found)
-    are circled in red.
+    (-180, 180] degrees, for every plan; the angles outside joint ``k``'s limits are shaded grey
+    (two finite bounds are an arc, which may cross 180), and points with status 3 (no pose
+    within the limits found) are circled in red.
 
     Parameters
     ----------
@@ -337,12 +337,10 @@ def plot_joint_angles(plans, limits=None, fig=None, *, ncols=None):
     marked = shaded = False
     for k, ax in enumerate(axes[:n]):
         if lim is not None:
-            lo, hi = np.degrees(lim[k])
-            for below, above in ((-180.0, lo), (hi, 180.0)):
-                if below < above:  # a bound inside (-180, 180): shade beyond it
-                    label = None if shaded else "outside the limits"
-                    ax.axhspan(below, above, color=LIMIT_COLOR, alpha=0.25, lw=0, label=label)
-                    shaded = True
+            for below, above in _outside_bands(*np.degrees(lim[k])):
+                label = None if shaded else "outside the limits"
+                ax.axhspan(below, above, color=LIMIT_COLOR, alpha=0.25, lw=0, label=label)
+                shaded = True
         for j, (label, plan) in enumerate(labelled.items()):
             theta = np.degrees(_wrap(np.asarray(plan.joint_angles)[:, k]))
             x, y = _break_at_wraps(theta)
@@ -506,6 +504,25 @@ def _status3_style(label):
     return dict(
         linestyle="none", marker="o", ms=9, mfc="none", mew=1.5, color=BAD_COLOR, label=label
     )
+
+
+def _outside_bands(lo, hi):
+    """The bands of (-180, 180] degrees outside the limits ``lo, hi`` (degrees), as the core
+    reads them: two finite bounds are the arc from ``lo`` counter-clockwise to ``hi`` (it may
+    cross 180); one infinite bound compares the other with the wrapped angle."""
+    if math.isinf(lo) and math.isinf(hi):
+        return []
+    if math.isinf(lo) or math.isinf(hi):
+        bands = [(-180.0, lo), (hi, 180.0)]
+        return [(a, b) for a, b in bands if a < b]
+    span = hi - lo
+    if span >= 360.0:
+        return []
+    start = 180.0 - (180.0 - lo) % 360.0  # lo wrapped to (-180, 180]
+    end = start + span
+    if end <= 180.0:
+        return [(a, b) for a, b in ((-180.0, start), (end, 180.0)) if a < b]
+    return [(end - 360.0, start)]  # the arc crosses 180: what is outside is one band
 
 
 def _wrap(x):

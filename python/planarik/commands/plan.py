@@ -97,8 +97,8 @@ def register(subparsers) -> argparse.ArgumentParser:
     redundancy.add_argument(
         "--limits-deg",
         metavar="LO:HI,...",
-        help="joint limits in degrees on the joint angles, one LO:HI per joint (-inf/inf for "
-        "a free side)",
+        help="joint limits in degrees on the joint angles, one LO:HI per joint: the arc from LO "
+        "counter-clockwise to HI (it may cross 180), -inf/inf for a free side",
     )
     redundancy.add_argument(
         "--starts",

@@ -268,3 +268,30 @@ def test_a_rest_pose_of_the_wrong_length_and_bad_starts_are_refused():
             planarik.solve_batch(PAPER, Q0, [TARGET], objective=Objective(), starts=starts)
     with pytest.raises(InvalidInputError, match="objective: expected a planarik.Objective"):
         planarik.solve_batch(PAPER, Q0, [TARGET], objective="link")
+
+
+def test_objectives_compare_and_hash_as_values():
+    a = Objective(rest=[0.1, 0.2, 0.3], rest_weight=1.0)
+    assert a == Objective(rest=np.array([0.1, 0.2, 0.3]), rest_weight=1)
+    assert hash(a) == hash(Objective(rest=(0.1, 0.2, 0.3), rest_weight=1.0))
+    assert a != Objective(rest=[0.1, 0.2, 0.4], rest_weight=1.0)
+
+
+def test_a_status_3_pose_violates_no_more_than_the_seed():
+    # The seed is exact for its own end effector but breaks +-5 deg limits on joints 2-5.
+    limits = limits_of(5, 5.0)
+    target = end_effector(PAPER, Q0)
+    result = planarik.solve_batch(PAPER, Q0, target[None], limits=limits)
+    assert result.status[0] == planarik.STATUS_OUTSIDE_LIMITS
+    assert violation(result.link_angles, limits)[0] <= violation(Q0[None], limits)[0] + 1e-12
+
+
+def test_extra_starts_that_only_tie_leave_the_seed_s_own_optimum_alone():
+    """Where the seed's own start reaches the maximum sum(l^2)/2, no other start replaces it."""
+    arm = planarik.PlanarArm(PAPER)
+    path = planarik.paths.slope_line(end_effector(PAPER, Q0), -1.0, 3.0, steps=10)
+    warm = arm.plan(Q0, path, seeding="previous", objective=Objective()).link_angles[6]
+    one = arm.solve(path[7], warm, objective=Objective())
+    assert planarik.manipulability(PAPER, one.link_angles) == pytest.approx(23.75, rel=1e-12)
+    eight = arm.solve(path[7], warm, objective=Objective(), starts=8)
+    np.testing.assert_array_equal(one.link_angles, eight.link_angles)

@@ -40,7 +40,7 @@ class Objective:
     limit_margin : float
         Weight (>= 0) of the smooth distance-to-limits term (needs joint limits to matter).
     rest : (n,) float64 or None
-        A rest pose, link angles, radians.
+        A rest pose, link angles, radians (kept as a tuple of floats).
     rest_weight : float
         Weight (>= 0) of the squared joint-angle distance to ``rest``.
     """
@@ -75,12 +75,13 @@ class Objective:
                 raise InvalidInputError(
                     f"objective.rest: entry [{k}] is {rest[k]}; every entry must be finite"
                 )
-            rest.flags.writeable = False
-            object.__setattr__(self, "rest", rest)
+            # A tuple, so that objectives compare and hash like the values they are.
+            object.__setattr__(self, "rest", tuple(float(v) for v in rest))
 
     def _core_args(self) -> tuple:
         """The tuple the core takes."""
-        return (self.manipulability, self.limit_margin, self.rest, self.rest_weight)
+        rest = None if self.rest is None else np.array(self.rest, dtype=np.float64)
+        return (self.manipulability, self.limit_margin, rest, self.rest_weight)
 
 
 def core_objective(objective: Objective | None) -> tuple | None:

@@ -135,12 +135,14 @@ struct Candidate {
 }
 
 impl Candidate {
-    /// Feasible beats infeasible; then the higher score, or the smaller violation.
+    /// Feasible beats infeasible; then the clearly higher score, or the smaller violation. An
+    /// extra start must win by more than 1e-6 (relative): near-ties go to the seed's own start, so a path
+    /// seeded from the previous point keeps tracking the same optimum.
     fn beats(&self, other: &Candidate) -> bool {
         match (self.violation == 0.0, other.violation == 0.0) {
             (true, false) => true,
             (false, true) => false,
-            (true, true) => self.score > other.score,
+            (true, true) => self.score > other.score + 1e-6 * other.score.abs().max(1.0),
             (false, false) => self.violation < other.violation,
         }
     }
@@ -212,12 +214,17 @@ impl<'a> Problem<'a> {
 
     /// `q` moved along the self-motion until no limit is broken, or the least-violating pose
     /// found: clamps and sweeps in turn, then a descent of the violation if they do not settle.
-    fn feasible(&mut self, mut q: Vec<f64>) -> Vec<f64> {
+    fn feasible(&mut self, q: Vec<f64>) -> Vec<f64> {
         let Some(limits) = self.limits else {
             return q;
         };
-        if self.violation(&q) == 0.0 || self.retract_into(&mut q, true) {
+        let before = self.violation(&q);
+        if before == 0.0 {
             return q;
+        }
+        let mut clamped = q.clone();
+        if self.retract_into(&mut clamped, true) {
+            return clamped;
         }
         // Aim inside the bounds, and stop as soon as the real ones hold: a descent of the
         // violation itself would only creep up on them.
@@ -225,11 +232,18 @@ impl<'a> Problem<'a> {
             limits,
             margin: FEASIBILITY_MARGIN,
         };
-        let mut q = self.ascend(&descent, q, false);
-        if self.violation(&q) > 0.0 {
-            self.retract_into(&mut q, true);
-        }
-        q
+        let descended = self.ascend(&descent, q.clone(), false);
+        let mut settled = descended.clone();
+        self.retract_into(&mut settled, true);
+        // The least violating of what was tried: never worse than the pose it started from.
+        [settled, descended, clamped]
+            .into_iter()
+            .map(|p| (self.violation(&p), p))
+            .fold(
+                (before, q),
+                |best, next| if next.0 < best.0 { next } else { best },
+            )
+            .1
     }
 
     /// L-BFGS ascent of `goal` along the self-motion from `q`; with `bounded`, the limits are

@@ -112,9 +112,14 @@ fn detached<T: Send>(
 
 /// A new zeroed numpy array for the core to fill. numpy's allocator asks the kernel for huge
 /// pages for large arrays (a Rust `Vec` gets 4 KiB pages), so writing a big result costs a
-/// fraction of the page faults, and the array is handed back with no copy.
-fn zeros<'py, T: numpy::Element>(py: Python<'py>, shape: &[usize]) -> Out<'py, T> {
-    PyArrayDyn::<T>::zeros(py, IxDyn(shape), false)
+/// fraction of the page faults, and the array is handed back with no copy. Made through
+/// `numpy.zeros`, so an allocation that fails is a `MemoryError`, not a panic.
+fn zeros<'py, T: numpy::Element>(py: Python<'py>, shape: &[usize]) -> PyResult<Out<'py, T>> {
+    let shape = PyTuple::new(py, shape)?;
+    let array = py
+        .import("numpy")?
+        .call_method1("zeros", (shape, numpy::dtype::<T>(py)))?;
+    Ok(array.cast_into::<PyArrayDyn<T>>()?)
 }
 
 /// Write access to an array made by [`zeros`] (nothing else can hold it yet).
@@ -308,8 +313,8 @@ impl Arm {
         let chain = &self.chain;
         let rows = api::solve_rows(chain, seeds, targets)?;
         let (q, status) = (
-            zeros::<f64>(py, &[rows, chain.n()]),
-            zeros::<u8>(py, &[rows]),
+            zeros::<f64>(py, &[rows, chain.n()])?,
+            zeros::<u8>(py, &[rows])?,
         );
         {
             let (mut q_rw, mut status_rw) = (writer(&q)?, writer(&status)?);
@@ -353,8 +358,8 @@ impl Arm {
         };
         let chain = &self.chain;
         let (b, m) = api::plan_shape(chain, q0, paths).map_err(named)?;
-        let q = zeros::<f64>(py, &[b, m, chain.n()]);
-        let (manipulability, status) = (zeros::<f64>(py, &[b, m]), zeros::<u8>(py, &[b, m]));
+        let q = zeros::<f64>(py, &[b, m, chain.n()])?;
+        let (manipulability, status) = (zeros::<f64>(py, &[b, m])?, zeros::<u8>(py, &[b, m])?);
         {
             let (mut q_rw, mut m_rw) = (writer(&q)?, writer(&manipulability)?);
             let mut status_rw = writer(&status)?;
@@ -383,7 +388,7 @@ impl Arm {
         let q = borrow("q", &q)?;
         let chain = &self.chain;
         api::pose_count(chain, q)?;
-        let values = zeros::<f64>(py, &q.shape[..q.shape.len() - 1]);
+        let values = zeros::<f64>(py, &q.shape[..q.shape.len() - 1])?;
         {
             let mut values_rw = writer(&values)?;
             let out = slice_mut(&mut values_rw)?;
@@ -406,7 +411,7 @@ impl Arm {
         api::pose_count(chain, q)?;
         let mut shape = q.shape[..q.shape.len() - 1].to_vec();
         shape.extend([chain.n() + 1, 2]);
-        let points = zeros::<f64>(py, &shape);
+        let points = zeros::<f64>(py, &shape)?;
         {
             let mut points_rw = writer(&points)?;
             let out = slice_mut(&mut points_rw)?;

@@ -56,16 +56,22 @@ impl SimdPath {
         }
     }
 
-    /// The widest path this CPU has.
+    /// The default path: AVX2 where the CPU has it, else the portable build (or AVX-512 on a
+    /// CPU with AVX-512 but not AVX2, which does not exist).
+    ///
+    /// Not the widest: the sweep is bound by divisions and square roots, whose units are no
+    /// wider on AVX-512 than on AVX2, and 8 lanes measured 10-30% slower than 4 on this
+    /// project's Xeon (benches/report.py prints a row per path). `PLANARIK_SIMD=avx512` asks
+    /// for it.
     pub fn best() -> Self {
-        Self::ALL
+        [SimdPath::Avx2, SimdPath::Avx512]
             .into_iter()
             .find(|p| p.available())
             .unwrap_or(SimdPath::Portable)
     }
 
     /// The path every call uses: the one [`SimdPath::set`] chose, else `PLANARIK_SIMD` if set
-    /// (read once), else the widest.
+    /// (read once), else [`SimdPath::best`].
     pub fn current() -> Result<Self> {
         static FROM_ENVIRONMENT: OnceLock<Result<SimdPath>> = OnceLock::new();
         if let Some(path) = *CHOSEN.read().unwrap_or_else(|e| e.into_inner()) {
@@ -79,7 +85,7 @@ impl SimdPath {
             .clone()
     }
 
-    /// Makes every later call use `path` (`None`: back to the environment's or the widest), for
+    /// Makes every later call use `path` (`None`: back to the environment's or the default), for
     /// benchmarks and tests that compare the paths in one process.
     pub fn set(path: Option<SimdPath>) {
         *CHOSEN.write().unwrap_or_else(|e| e.into_inner()) = path;

@@ -266,17 +266,14 @@ impl<'a> Problem<'a> {
             let raw = DVector::from_column_slice(&g);
             let constraints = Constraints::new(self.chain, &q, &fixed);
             let gradient = constraints.project(&raw);
-            if gradient.norm() <= STATIONARY * raw.norm().max(1.0) {
-                // Optimal on this face: let go of a joint the objective pulls off its bound.
-                match bounds.and_then(|l| self.released(l, &q, &raw, &fixed)) {
-                    Some(k) => {
-                        fixed[k] = false;
-                        history.clear();
-                        last = None;
-                        continue;
-                    }
-                    None => break,
-                }
+            // Optimal on this face, or (below) stuck on it: let go of a joint the objective
+            // pulls off its bound and forget the curvature, or stop.
+            let stuck = gradient.norm() <= STATIONARY * raw.norm().max(1.0);
+            if stuck && self.let_go(bounds, &q, &raw, &mut fixed) {
+                (history, last) = (Vec::with_capacity(MEMORY), None);
+                continue;
+            } else if stuck {
+                break;
             }
             if let Some((last_q, last_gradient)) = last.take() {
                 let s = DVector::from_iterator(n, q.iter().zip(&last_q).map(|(a, b)| a - b));
@@ -321,17 +318,11 @@ impl<'a> Problem<'a> {
                 }
                 step *= 0.5;
             }
-            if !accepted {
-                // No improving step on this face: try letting go of a joint, else stop.
-                match bounds.and_then(|l| self.released(l, &q, &raw, &fixed)) {
-                    Some(k) => {
-                        fixed[k] = false;
-                        history.clear();
-                        last = None;
-                        continue;
-                    }
-                    None => break,
-                }
+            if !accepted && self.let_go(bounds, &q, &raw, &mut fixed) {
+                (history, last) = (Vec::with_capacity(MEMORY), None);
+                continue;
+            } else if !accepted {
+                break; // no improving step
             }
             last_step = step;
             last = Some((q.clone(), gradient));
@@ -374,6 +365,23 @@ impl<'a> Problem<'a> {
             }
         }
         first
+    }
+
+    /// Takes out of the working set the joint [`Self::released`] names; whether there was one.
+    fn let_go(
+        &mut self,
+        bounds: Option<&Limits>,
+        q: &[f64],
+        g: &DVector<f64>,
+        fixed: &mut [bool],
+    ) -> bool {
+        match bounds.and_then(|l| self.released(l, q, g, fixed)) {
+            Some(k) => {
+                fixed[k] = false;
+                true
+            }
+            None => false,
+        }
     }
 
     /// A joint of the working set that the objective's gradient `g` pulls off its bound (into

@@ -1,0 +1,388 @@
+//! The `redundancy` target: `solve_batch_into` and `solve_one` with a [`Redundancy`] carrying an
+//! [`Objective`] and [`Limits`] (each possibly absent), on small arms.
+//!
+//! Properties:
+//! - no panic; `Objective::new` and `Limits::new` refuse exactly the bad weights, rest poses and
+//!   bounds; a call fails exactly for bad input (non-finite seeds or targets, an unreachable
+//!   target under `Raise`, band rows either way);
+//! - statuses match the reach test, with status 3 allowed (only with limits) wherever 0 or 1 is;
+//! - status 0 and 1 rows keep the limits (`Limits::within` of every joint angle), status 2 rows
+//!   are NaN, status 3 rows hold finite angles;
+//! - every row that is not NaN (status 3 included: "every pose comes out of the sweep") is
+//!   exact: the end effector on the target or its projection, and `solve_one`'s joint points
+//!   keep every link's length;
+//! - `solve_one` gives the batch row's bits; neither objective nor limits gives the plain sweep's
+//!   bits, whatever `starts`;
+//! - bitwise identical on every SIMD path, at 1 and 2 threads and with the defaults.
+
+use crate::{
+    arm, check_end_effector, configs, first_difference, lengths_ok, non_finite, same_bits, seed,
+    target, Model, Reach, Reader,
+};
+use planarik::{
+    solve_batch_into, solve_one, ArrayRef, Chain, Limits, Objective, Redundancy, Unreachable, Wrt,
+};
+use std::f64::consts::{PI, TAU};
+
+type Outcome = Result<(Vec<f64>, Vec<u8>), String>;
+
+/// Runs one fuzz input.
+pub fn run(data: &[u8]) {
+    let mut r = Reader::new(data);
+    let spec = arm(&mut r, 24);
+    let Ok(chain) = Chain::new(&spec.lengths) else {
+        assert!(
+            !lengths_ok(&spec.lengths),
+            "Chain::new refused good lengths"
+        );
+        return;
+    };
+    let model = Model::new(&spec.lengths);
+    let n = model.n;
+
+    // The objective, possibly with a bad field.
+    let weights = [0.0, 0.0, 0.1, 1.0, 10.0, 1e-300, 1e300];
+    let bad_weights = [-1.0, f64::NAN, f64::INFINITY, -0.0];
+    let weight = |r: &mut Reader| {
+        if r.byte().is_multiple_of(32) {
+            r.pick(&bad_weights)
+        } else {
+            r.pick(&weights)
+        }
+    };
+    let objective = if r.byte().is_multiple_of(4) {
+        None
+    } else {
+        let measure = r.pick(&[None, Some(Wrt::Link), Some(Wrt::Joint), Some(Wrt::Link)]);
+        let (margin, rest_weight) = (weight(&mut r), weight(&mut r));
+        let rest = match r.byte() % 3 {
+            0 => None,
+            _ => {
+                let mut rest = seed(&mut r, n);
+                match r.byte() % 32 {
+                    0 => rest.push(0.0), // the wrong shape
+                    1 if n > 0 => rest[0] = non_finite(&mut r),
+                    _ => {}
+                }
+                Some(rest)
+            }
+        };
+        let good = [margin, rest_weight]
+            .iter()
+            .all(|w| w.is_finite() && *w >= 0.0)
+            && rest
+                .as_ref()
+                .is_none_or(|v| v.len() == n && v.iter().all(|x| x.is_finite()));
+        match Objective::new(n, measure, margin, rest, rest_weight) {
+            Ok(o) => {
+                assert!(good, "Objective::new accepted a bad field");
+                Some(o)
+            }
+            Err(e) => {
+                assert!(!good, "Objective::new refused good fields: {e}");
+                return;
+            }
+        }
+    };
+
+    // The limits, possibly bad.
+    let limits = if r.byte().is_multiple_of(3) {
+        None
+    } else {
+        let mut bounds = Vec::with_capacity(2 * n);
+        for _ in 0..n {
+            let (lo, hi) = match r.byte() % 8 {
+                0 => (f64::NEG_INFINITY, f64::INFINITY),
+                1 => (f64::NEG_INFINITY, r.range(-PI, PI)),
+                2 => (r.range(-PI, PI), f64::INFINITY),
+                3 => {
+                    let a = r.range(0.0, PI);
+                    (-a, a)
+                }
+                4 => {
+                    let lo = r.range(-PI, PI);
+                    (lo, lo + r.range(0.0, 0.3))
+                }
+                5 => {
+                    let lo = r.range(-2.0 * PI, 2.0 * PI);
+                    (lo, lo + r.range(0.0, TAU))
+                }
+                6 => (0.0, 0.0),
+                _ => {
+                    let c = r.range(-PI, PI);
+                    (c - 1.0, c + 1.0)
+                }
+            };
+            bounds.extend([lo, hi]);
+        }
+        if r.byte().is_multiple_of(32) && !bounds.is_empty() {
+            let at = r.below(bounds.len());
+            bounds[at] = r.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e9, -1e9]);
+        }
+        let good = bounds.chunks_exact(2).all(|p| {
+            let (lo, hi) = (p[0], p[1]);
+            !lo.is_nan()
+                && !hi.is_nan()
+                && lo != f64::INFINITY
+                && hi != f64::NEG_INFINITY
+                && lo <= hi
+                && !(lo.is_finite() && hi.is_finite() && hi - lo > TAU)
+        });
+        match Limits::new(n, &bounds) {
+            Ok(l) => {
+                assert!(good, "Limits::new accepted bad bounds {bounds:?}");
+                Some(l)
+            }
+            Err(e) => {
+                assert!(!good, "Limits::new refused good bounds {bounds:?}: {e}");
+                return;
+            }
+        }
+    };
+    let how = Redundancy {
+        objective: objective.as_ref(),
+        limits: limits.as_ref(),
+        starts: 1 + r.below(3),
+    };
+
+    let rows = r.below(6) + 1;
+    let shared = r.byte().is_multiple_of(2);
+    let policy = r.pick(&[Unreachable::Raise, Unreachable::Nan, Unreachable::Clamp]);
+    let mut seeds: Vec<f64> = (0..if shared { 1 } else { rows })
+        .flat_map(|_| seed(&mut r, n))
+        .collect();
+    let end = model.fk(&seeds[..n])[n];
+    let mut targets: Vec<f64> = (0..rows)
+        .flat_map(|_| target(&mut r, &model, Some(end)))
+        .collect();
+    if r.byte().is_multiple_of(16) {
+        let bad = non_finite(&mut r);
+        if r.byte().is_multiple_of(2) {
+            let at = r.below(targets.len());
+            targets[at] = bad;
+        } else {
+            let at = r.below(seeds.len());
+            seeds[at] = bad;
+        }
+    }
+    let seeds_shape = if shared { vec![n] } else { vec![rows, n] };
+    let targets_shape = [rows, 2];
+    let (s, t) = (
+        ArrayRef::new(&seeds, &seeds_shape),
+        ArrayRef::new(&targets, &targets_shape),
+    );
+    let target_of = |i: usize| [targets[2 * i], targets[2 * i + 1]];
+    let seed_of = |i: usize| -> &[f64] {
+        if shared {
+            &seeds
+        } else {
+            &seeds[i * n..(i + 1) * n]
+        }
+    };
+    let bad_input = !seeds.iter().chain(&targets).all(|v| v.is_finite());
+    let reach: Vec<Reach> = (0..rows)
+        .map(|i| {
+            let t = target_of(i);
+            if t[0].is_finite() && t[1].is_finite() {
+                model.reach(t)
+            } else {
+                Reach::Either
+            }
+        })
+        .collect();
+    let raise = policy == Unreachable::Raise;
+    let must_fail = bad_input || (raise && reach.contains(&Reach::Outside));
+    let may_fail = must_fail || (raise && reach.contains(&Reach::Either));
+
+    let solve = |how: &Redundancy<'_>, config: crate::Config| -> Outcome {
+        let (mut q, mut status) = (vec![0.0; rows * n], vec![9u8; rows]);
+        solve_batch_into(
+            &chain,
+            s,
+            t,
+            policy,
+            how,
+            &config.run(),
+            &mut q,
+            &mut status,
+        )
+        .map(|()| (q, status))
+        .map_err(|e| e.to_string())
+    };
+    let mut reference: Option<Outcome> = None;
+    for config in configs() {
+        let got = solve(&how, config);
+        match &reference {
+            None => reference = Some(got),
+            Some(first) => assert_eq!(first_bits(first), first_bits(&got), "{config:?} differs"),
+        }
+    }
+    let outcome = reference.expect("a configuration");
+    if !how.active() {
+        let plain = solve(&Redundancy::NONE, configs()[0]);
+        assert_eq!(
+            first_bits(&plain),
+            first_bits(&outcome),
+            "no objective and no limits (starts {}) differ from the plain sweep",
+            how.starts
+        );
+    }
+    let (q, status) = match outcome {
+        Err(e) => {
+            assert!(may_fail, "failed on good input ({policy:?}): {e}");
+            (None, None)
+        }
+        Ok((q, status)) => {
+            assert!(!must_fail, "accepted bad input ({policy:?})");
+            (Some(q), Some(status))
+        }
+    };
+    for i in 0..rows {
+        let t = target_of(i);
+        let what = format!(
+            "row {i} ({policy:?}, lengths {}, seed {}, target {t:?}, objective {:?}, limits \
+             {:?}, starts {})",
+            crate::show(&spec.lengths),
+            crate::show(seed_of(i)),
+            objective,
+            limits,
+            how.starts
+        );
+        if let (Some(q), Some(status)) = (&q, &status) {
+            check_row(
+                &what,
+                &model,
+                limits.as_ref(),
+                &q[i * n..(i + 1) * n],
+                t,
+                status[i],
+                reach[i],
+                policy,
+            );
+        }
+        let single = solve_one(
+            &chain,
+            ArrayRef::new(seed_of(i), &[n]),
+            ArrayRef::new(&t, &[2]),
+            policy,
+            &how,
+        );
+        let row_bad = !seed_of(i).iter().chain(&t).all(|v| v.is_finite());
+        match single {
+            Err(e) => assert!(
+                row_bad || (raise && reach[i] != Reach::Inside),
+                "{what}: solve_one failed on good input: {e}"
+            ),
+            Ok(single) => {
+                assert!(
+                    !(row_bad || (raise && reach[i] == Reach::Outside)),
+                    "{what}: solve_one accepted bad input"
+                );
+                let code = single.status as u8;
+                check_row(
+                    &format!("{what}, solve_one"),
+                    &model,
+                    limits.as_ref(),
+                    &single.link_angles,
+                    t,
+                    code,
+                    reach[i],
+                    policy,
+                );
+                if code != 2 {
+                    let p: Vec<[f64; 2]> = single
+                        .joint_points
+                        .chunks_exact(2)
+                        .map(|xy| [model.down(xy[0]), model.down(xy[1])])
+                        .collect();
+                    for k in 1..=n {
+                        let length = (p[k][0] - p[k - 1][0]).hypot(p[k][1] - p[k - 1][1]);
+                        let off = (length - model.l[k - 1]).abs();
+                        assert!(
+                            off <= model.tol + 8.0 * crate::EPS * model.outer
+                                || crate::known_closure_fault(&model, &p, k),
+                            "{what}: solve_one's link {k} off by {:e} x reach",
+                            off / model.outer
+                        );
+                    }
+                }
+                if let (Some(q), Some(status)) = (&q, &status) {
+                    assert_eq!(code, status[i], "{what}: solve_one's status differs");
+                    let row = &q[i * n..(i + 1) * n];
+                    assert!(
+                        same_bits(row, &single.link_angles),
+                        "{what}: solve_one differs from the batch at {:?}",
+                        first_difference(row, &single.link_angles)
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The outcome with floats as bits, for exact comparison (NaN included).
+fn first_bits(o: &Outcome) -> Result<(Vec<u64>, Vec<u8>), String> {
+    o.clone()
+        .map(|(q, s)| (q.iter().map(|v| v.to_bits()).collect(), s))
+}
+
+/// Checks one resolved row.
+#[allow(clippy::too_many_arguments)]
+fn check_row(
+    what: &str,
+    model: &Model,
+    limits: Option<&Limits>,
+    q: &[f64],
+    t: [f64; 2],
+    status: u8,
+    reach: Reach,
+    policy: Unreachable,
+) {
+    let outside = match policy {
+        Unreachable::Raise => 0,
+        Unreachable::Nan => 2,
+        Unreachable::Clamp => 1,
+    };
+    let three = limits.is_some() && status == 3;
+    let ok = match reach {
+        Reach::Inside => status == 0 || three,
+        Reach::Outside => status == outside || (three && outside == 1),
+        Reach::Either => status == 0 || status == outside || three,
+    };
+    assert!(
+        ok,
+        "{what}: status {status}, the reach test says {reach:?}; target {t:?}"
+    );
+    if status == 2 {
+        assert!(q.iter().all(|v| v.is_nan()), "{what}: status 2 not NaN");
+        return;
+    }
+    assert!(
+        q.iter().all(|v| v.is_finite()),
+        "{what}: status {status} with non-finite angles {q:?}"
+    );
+    if let (Some(limits), true) = (limits, status != 3) {
+        for k in 0..model.n {
+            let theta = if k == 0 { q[0] } else { q[k] - q[k - 1] };
+            // Known finding (fuzz/README.md): the kernel squares violations, so one below
+            // about 1e-162 rad counts as none; PLANARIK_FUZZ_ALL=1 holds it to `within`.
+            let allowed = if crate::everything() { 0.0 } else { 1e-150 };
+            assert!(
+                limits.violation(k, theta) <= allowed,
+                "{what}: status {status} but joint {k} at {theta} is outside {:?}",
+                limits.bounds(k)
+            );
+        }
+    }
+    // Status 3 keeps the end effector on the target (or its projection) too.
+    let clamped = match status {
+        1 => true,
+        3 => match reach {
+            Reach::Inside => false,
+            Reach::Outside => true,
+            Reach::Either => return, // solved or clamped: not known
+        },
+        _ => false,
+    };
+    check_end_effector(what, model, q, t, if clamped { 1 } else { 0 });
+}

@@ -81,3 +81,28 @@ def test_a_link_at_dbl_max_keeps_the_base_and_the_first_joint():
     # double keeps only about 13 digits.
     np.testing.assert_allclose(points[1], [3e-3 * np.cos(5.0), 3e-3 * np.sin(5.0)], rtol=1e-12)
     assert points[2, 0] == pytest.approx(1.7976931348623157e308, rel=1e-15)
+
+
+def test_an_arm_whose_reach_is_subnormal_solves_exactly():
+    lengths = np.array([1e-310, 1e-310])
+    result = planarik.solve_batch(lengths, [0.3, 0.2], [[1e-310, 0.0], [0.0, 0.0]])
+    assert (result.status == planarik.STATUS_SOLVED).all()
+    ends = planarik.forward_kinematics(lengths, result.link_angles)[:, -1]
+    # Subnormal lengths hold about 13 digits: 1e-12 x reach is what the contract asks.
+    np.testing.assert_allclose(ends, [[1e-310, 0.0], [0.0, 0.0]], rtol=0, atol=1e-12 * 2e-310)
+
+
+@pytest.mark.parametrize("distance", [1e-158, 1e-160, 1e-161, 1e-200])
+def test_equal_first_links_keep_their_length_far_closer_to_the_base(distance):
+    sol = planarik.PlanarArm([1.0, 1.0]).solve([distance, distance], [-np.pi, -2.859725556350948])
+    links = np.linalg.norm(np.diff(sol.joint_points, axis=0), axis=1)
+    assert np.abs(links - 1.0).max() <= 2e-12
+
+
+def test_a_limit_broken_by_1e_170_rad_is_broken():
+    limits = [[0.0, 0.0], [-np.inf, np.inf]]
+    result = planarik.solve_batch([1.0, 1.0], [1e-170, 0.0], [[0.0, 0.0]], limits=limits)
+    if result.status[0] == planarik.STATUS_SOLVED:
+        assert result.link_angles[0, 0] == 0.0  # joint 1 exactly on its fixed value
+    else:
+        assert result.status[0] == planarik.STATUS_OUTSIDE_LIMITS

@@ -140,14 +140,11 @@ fn scale_of(total: f64) -> Result<f64> {
     if !total.is_finite() {
         return Err(Error::ReachOverflow);
     }
-    // The binary exponent, read off the bits for a normal number: log2 of a double just below
-    // a power of two can round up to it.
+    // The binary exponent, read off the bits: log2 of a double just below a power of two can
+    // round up to it. A subnormal reach gets the smallest normal scale, 2^-1022, whose inverse
+    // is still a double (its internal reach is then at least 2^-52).
     let biased = ((total.to_bits() >> 52) & 0x7ff) as i32;
-    let exponent = if biased > 0 {
-        biased - 1023
-    } else {
-        total.log2().floor() as i32
-    };
+    let exponent = if biased > 0 { biased - 1023 } else { -1022 };
     // 2^exponent in two factors: for a reach below 2^-1022, 2f64.powi(exponent) is computed as
     // 1 / 2^-exponent, which overflows to infinity and gives 0.
     let half = exponent / 2;

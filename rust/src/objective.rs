@@ -173,13 +173,11 @@ pub(crate) fn violation_inside(limits: &Limits, margin: f64, q: &[f64], g: &mut 
     total
 }
 
-/// `sum_k violation_k^2` without its gradient.
+/// `sum_k |violation_k|`: whether and by how much the limits are broken (not squared, so a
+/// violation of 1e-170 rad does not underflow to "within").
 pub(crate) fn violation_of(limits: &Limits, q: &[f64]) -> f64 {
     (0..q.len())
-        .map(|k| {
-            let broken = limits.violation(k, joint_angle(q, k));
-            broken * broken
-        })
+        .map(|k| limits.violation(k, joint_angle(q, k)))
         .sum()
 }
 

@@ -106,3 +106,13 @@ def test_a_limit_broken_by_1e_170_rad_is_broken():
         assert result.link_angles[0, 0] == 0.0  # joint 1 exactly on its fixed value
     else:
         assert result.status[0] == planarik.STATUS_OUTSIDE_LIMITS
+
+
+def test_equal_links_and_a_subnormal_target_solve_at_the_base():
+    lengths = [0.33975367880894525, 0.33975367880894525]
+    seed = [-3.1151358898451025, 0.026456763744690637]
+    result = planarik.solve_batch(lengths, seed, [[5e-324, 5e-324]], unreachable="clamp")
+    assert result.status[0] == planarik.STATUS_SOLVED
+    assert np.isfinite(result.link_angles).all()
+    end = planarik.forward_kinematics(lengths, result.link_angles)[0, -1]
+    assert np.abs(end).max() <= 1e-12 * sum(lengths)

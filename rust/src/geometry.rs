@@ -35,12 +35,15 @@ pub(crate) fn nearer_intersection<const W: usize>(
 ) -> P<W> {
     let mut d = center.norm();
     // x^2 + y^2 underflows for a centre within 1e-154 of the origin: hypot keeps its digits.
+    // Within 1e-300 the centres count as concentric (1 / d would overflow; the answer moves
+    // by d / 2 at most).
     let origin = center.x.eq(F::splat(0.0)) & center.y.eq(F::splat(0.0));
     let tiny = center.norm_squared().lt(F::splat(1e-290)) & !origin;
     if tiny.any() {
         for i in 0..W {
             if tiny.get(i) {
-                d.0[i] = center.x.0[i].hypot(center.y.0[i]);
+                let exact = center.x.0[i].hypot(center.y.0[i]);
+                d.0[i] = if exact < 1e-300 { 0.0 } else { exact };
             }
         }
     }

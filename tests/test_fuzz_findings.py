@@ -116,3 +116,11 @@ def test_equal_links_and_a_subnormal_target_solve_at_the_base():
     assert np.isfinite(result.link_angles).all()
     end = planarik.forward_kinematics(lengths, result.link_angles)[0, -1]
     assert np.abs(end).max() <= 1e-12 * sum(lengths)
+
+
+@pytest.mark.parametrize("distance", [1e-300, 1e-299, 1e-250])
+def test_a_tiny_arm_with_its_target_next_to_the_base_keeps_its_links(distance):
+    lengths = np.array([2.94442163e-60, 2.94442163e-60])
+    sol = planarik.PlanarArm(lengths).solve([distance, distance], [1e-300, 1e-300])
+    links = np.linalg.norm(np.diff(sol.joint_points, axis=0), axis=1)
+    assert np.abs(links - lengths).max() <= 1e-12 * lengths.sum()

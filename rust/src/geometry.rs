@@ -71,7 +71,8 @@ pub(crate) fn nearer_intersection<const W: usize>(
         let split = (low - excess).max(zero).sqrt() * (low + excess).max(zero).sqrt();
         thin = short.select(split, thin);
     }
-    let half_chord = wide.max(zero).sqrt() * thin * half_inverse;
+    // thin / d first: it is at most 1, where sqrt(wide) * thin could underflow.
+    let half_chord = wide.max(zero).sqrt() * (thin * half_inverse);
     let side = axis.left();
     let sign = side
         .dot(near)

@@ -27,6 +27,7 @@ Hypothesis as part of the test suite; this module does not import atheris unless
 
 from __future__ import annotations
 
+import abc
 import math
 import os
 import sys
@@ -53,14 +54,16 @@ CORPUS = Path(__file__).resolve().parent / "corpus" / "python_api"
 # --- where the choices come from ------------------------------------------------------------------
 
 
-class Source:
+class Source(abc.ABC):
     """The choices one input makes; atheris and Hypothesis each implement ``int``/``float``."""
 
+    @abc.abstractmethod
     def int(self, lo: int, hi: int) -> int:  # lo..hi inclusive
-        raise NotImplementedError
+        """An integer in ``lo..hi``."""
 
+    @abc.abstractmethod
     def float(self) -> float:  # any double, NaN and inf included
-        raise NotImplementedError
+        """Any double."""
 
     def pick(self, options):
         return options[self.int(0, len(options) - 1)]

@@ -77,14 +77,13 @@ def solve_batch(
     threads : int or None
         Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
         A count above the cores is served by the cores.
-
     objective : Objective or None
         Choose, among the exact poses of each target, a local optimum of this objective (see
         :class:`planarik.Objective`) instead of the plain sweep's pose.
     limits : (n, 2) float64 or None
-        Joint limits (lower, upper on the joint angles, radians, compared wrapped to
-        (-pi, pi]; +-inf for a free side): every pose returned keeps them, or has status 3 and
-        is the least-violating pose found. Without an objective, the limit-satisfying pose
+        Joint limits (lower, upper on the joint angles, radians; two finite bounds are an arc
+        from lower counter-clockwise to upper, +-inf frees a side): every pose returned keeps
+        them, or has status 3 and is the least-violating pose found. Without an objective, the limit-satisfying pose
         nearest the plain sweep's.
     starts : int
         With an objective or limits: ``starts - 1`` extra starting poses (a fixed
@@ -138,19 +137,9 @@ def plan_batch(
     threads : int or None
         Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
         A count above the cores is served by the cores.
-
-    objective : Objective or None
-        Choose, among the exact poses of each point, a local optimum of this objective (see
-        :class:`planarik.Objective`) instead of the plain sweep's pose.
-    limits : (n, 2) float64 or None
-        Joint limits (lower, upper on the joint angles, radians, compared wrapped to
-        (-pi, pi]; +-inf for a free side): every pose returned keeps them, or has status 3 and
-        is the least-violating pose found. Without an objective, the limit-satisfying pose
-        nearest the plain sweep's.
-    starts : int
-        With an objective or limits: ``starts - 1`` extra starting poses (a fixed
-        low-discrepancy set inside the limits), keeping the best. With neither, ignored: the
-        result is bitwise the plain sweep's.
+    objective, limits, starts
+        As in :func:`solve_batch`, for every path point. "previous" seeding warm-starts each
+        point from the previous point's chosen pose.
 
     Returns
     -------

@@ -83,8 +83,8 @@ def solve_batch(
     limits : (n, 2) float64 or None
         Joint limits (lower, upper on the joint angles, radians; two finite bounds are an arc
         from lower counter-clockwise to upper, +-inf frees a side): every pose returned keeps
-        them, or has status 3 and is the least-violating pose found. Without an objective, the limit-satisfying pose
-        nearest the plain sweep's.
+        them, or has status 3 and is the least-violating pose found. Without an objective,
+        the limit-satisfying pose nearest the plain sweep's.
     starts : int
         With an objective or limits: ``starts - 1`` extra starting poses (a fixed
         low-discrepancy set inside the limits), keeping the best. With neither, ignored: the

@@ -120,18 +120,9 @@ def value(src: Source, scale: float = 10.0) -> float:
     return src.float()
 
 
-OPEN_FAULTS = os.environ.get("PLANARIK_FUZZ_ALL") == "1"
-"""Also go where the kernel has open faults (set PLANARIK_FUZZ_ALL=1): arms of any scale, links
-from subnormal to DBL_MAX, and targets placed next to the base (10**-1 to 10**-300 of the reach).
-
-Off by default: those faults (fuzz/README.md lists them) end a run within a minute. Off, links
-stay within 10**+-ARM_EXPONENT (times 10**+-3) and the targets put on purpose next to a circle
-are on the inner and outer ones only; bad lengths (0, negative, NaN, inf) are still tried, and
-seeds, targets and angles take every value, huge, tiny, subnormal and zero included.
-"""
-EXTREME_ARMS = OPEN_FAULTS
-ARM_EXPONENT = 308 if EXTREME_ARMS else 60
-BAD_LENGTHS = (0.0, -0.0, -1.0, -5e-324, math.nan, math.inf, -math.inf)
+ARM_EXPONENT = 308
+"""Arms of any scale: a length is 10**+-ARM_EXPONENT times 10**+-3 at most, or any double (bad
+ones, subnormal and DBL_MAX included)."""
 
 
 def length(src: Source, scale: float) -> float:
@@ -139,12 +130,8 @@ def length(src: Source, scale: float) -> float:
     if kind <= 15:
         return scale * 10 ** (src.int(-3000, 3000) / 1000) if kind > 3 else scale * src.int(1, 5)
     if kind <= 17:
-        return src.pick(SPECIAL if EXTREME_ARMS else BAD_LENGTHS)
-    x = src.float()
-    if EXTREME_ARMS or not (x > 0 and math.isfinite(x)):
-        return x
-    limit = 10.0 ** (ARM_EXPONENT + 3)
-    return min(max(x, 1 / limit), limit)
+        return src.pick(SPECIAL)
+    return src.float()
 
 
 def values(src: Source, shape: tuple[int, ...], make: Callable[[], float]) -> np.ndarray:
@@ -436,7 +423,7 @@ def _near_the_boundary(src: Source, points: np.ndarray, lengths: np.ndarray | No
     for i in range(flat.shape[0]):
         if not src.chance(60):
             continue
-        kind = src.int(0, 2 if OPEN_FAULTS else 1)
+        kind = src.int(0, 2)
         if kind == 0:
             r = inner * (1 + src.pick(NUDGES))
         elif kind == 1:

@@ -167,6 +167,26 @@ def test_an_output_in_a_read_only_folder_is_refused_before_any_work(tmp_path, ca
         folder.chmod(0o755)
 
 
+@pytest.mark.parametrize("where", ["file", "file/figs", "file/a/b"])
+def test_paper_checks_its_figure_folder_before_any_work(tmp_path, capsys, where):
+    # Found by hand: `planarik paper --out FILE` printed every table, then a traceback (exit 1).
+    (tmp_path / "file").write_text("a file, not a folder")
+    assert main(["paper", "--out", str(tmp_path / where)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""  # refused before the tables
+    expected = f"--out {tmp_path / where}: {tmp_path / 'file'} is not a folder"
+    assert captured.err == f"planarik paper: error: {expected}\n"
+    assert _names(tmp_path) == ["file"]
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux /proc")
+def test_paper_refuses_a_folder_it_cannot_make_before_any_work(capsys):
+    assert main(["paper", "--out", "/proc/planarik-figs/deeper"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert "--out /proc/planarik-figs/deeper: cannot write in folder /proc" in captured.err
+
+
 def test_check_writable_leaves_nothing_behind(tmp_path):
     assert check_writable(tmp_path / "o.npz") == tmp_path / "o.npz"
     assert _names(tmp_path) == []

@@ -58,11 +58,15 @@ CHILD = textwrap.dedent(
             def compare(*args, **kwargs):
                 announce_and_wait()
             plan.compare = compare
-        elif where == "savefig":  # half-way through writing a figure
+        elif where in ("savefig", "second savefig"):  # half-way through writing a figure
             import matplotlib
             matplotlib.use("Agg")
             from matplotlib.figure import Figure
+            real_savefig, figures = Figure.savefig, []
             def savefig(self, fname, **kwargs):
+                figures.append(fname)
+                if where == "second savefig" and len(figures) == 1:
+                    return real_savefig(self, fname, **kwargs)  # the first one is whole
                 with open(fname, "wb") as f:
                     f.write(b"\\x89PNG partial")
                 announce_and_wait()
@@ -172,4 +176,20 @@ def test_ctrl_c_while_paper_writes_its_figures(tmp_path):
     status, out, err = _interrupt("savefig", ["paper", "--out", "figs"], tmp_path)
     _assert_interrupted(status, err)
     assert "Table 6" in out  # it was past the tables, writing the first figure
-    assert [p for p in _files(tmp_path) if p != "figs"] == []  # the folder, empty
+    assert _files(tmp_path) == []  # the folder it made is gone too
+
+
+def test_ctrl_c_after_paper_wrote_a_figure_removes_the_folders_it_made(tmp_path):
+    pytest.importorskip("matplotlib")
+    status, _, err = _interrupt("second savefig", ["paper", "--out", "new/figs"], tmp_path)
+    _assert_interrupted(status, err)
+    assert _files(tmp_path) == []
+
+
+def test_ctrl_c_in_paper_keeps_an_existing_folder_and_its_files(tmp_path):
+    pytest.importorskip("matplotlib")
+    (tmp_path / "figs").mkdir()
+    (tmp_path / "figs" / "notes.txt").write_text("the user's")
+    status, _, err = _interrupt("savefig", ["paper", "--out", "figs"], tmp_path)
+    _assert_interrupted(status, err)
+    assert _files(tmp_path) == ["figs", "figs/notes.txt"]

@@ -1,8 +1,9 @@
 """Regression tests of the kernel faults the fuzzers found, each against an independent value.
 
-K1-K5 in fuzz/README.md: lengths lost next to the base (equal first links), a plan's
-manipulability not that of its own angles, a clamp that lost its direction on a tiny arm,
-manipulability overflowing or underflowing on huge or tiny arms, a link at DBL_MAX.
+The table of findings in fuzz/README.md: lengths lost next to the base (equal first links), a
+plan's manipulability not that of its own angles, a clamp that lost its direction on a tiny arm,
+manipulability overflowing or underflowing on huge or tiny arms, a link at DBL_MAX, a subnormal
+reach, a limit broken by less than 1e-162 rad, a subnormal target on equal links.
 """
 
 from __future__ import annotations

@@ -381,22 +381,6 @@ pub struct ArmSpec {
     pub wild: bool,
 }
 
-/// Whether `PLANARIK_FUZZ_ALL=1` asks for inputs beyond the specified domain: link lengths
-/// outside `1e-300..1e300`, where the kernel had open findings when the targets were written
-/// (see fuzz/README.md).
-pub fn everything() -> bool {
-    static ALL: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *ALL.get_or_init(|| std::env::var_os("PLANARIK_FUZZ_ALL").is_some_and(|v| v == "1"))
-}
-
-/// Known finding (fuzz/README.md): when the closure's point `p_2` lies within about `1e-155` of
-/// the reach from the base, links 1 and 2 do not keep their lengths (up to 0.6% off), since the
-/// squared distance underflows. Tolerated for links 1 and 2 unless `PLANARIK_FUZZ_ALL=1`.
-/// `points` are the joint points, scaled.
-pub fn known_closure_fault(model: &Model, points: &[[f64; 2]], link: usize) -> bool {
-    !everything() && link <= 2 && points[2][0].hypot(points[2][1]) < 1e-140 * model.outer
-}
-
 /// The number of links: mostly 2..16, sometimes up to 300, sometimes up to 10,000, never more
 /// than `max_n`.
 pub fn links(r: &mut Reader, max_n: usize) -> usize {
@@ -418,9 +402,8 @@ pub fn arm(r: &mut Reader, max_n: usize) -> ArmSpec {
     let n = links(r, max_n);
     let style = r.byte();
     if style % 16 == 15 {
-        // Wild: bad lengths (which must be refused) and ratios far beyond 1e8; with
-        // `PLANARIK_FUZZ_ALL=1` also lengths outside 1e-300..1e300 (subnormal to DBL_MAX).
-        let all = everything();
+        // Wild: bad lengths (which must be refused), ratios far beyond 1e8 and lengths outside
+        // 1e-300..1e300 (subnormal to DBL_MAX).
         let specials = [
             0.0,
             -0.0,
@@ -438,19 +421,13 @@ pub fn arm(r: &mut Reader, max_n: usize) -> ArmSpec {
             1e-310,
             1e308,
         ];
-        let palette = if all { &specials[..] } else { &specials[..9] };
         let lengths = (0..n)
             .map(|_| {
-                let v = match r.byte() % 4 {
-                    0 => return r.pick(palette),
+                match r.byte() % 4 {
+                    0 => r.pick(&specials),
                     1 => r.raw().abs(),
                     2 => 10f64.powf(r.range(-323.0, 308.0)),
                     _ => 1.0,
-                };
-                if all || !v.is_finite() {
-                    v
-                } else {
-                    v.clamp(1e-300, 1e300)
                 }
             })
             .collect();

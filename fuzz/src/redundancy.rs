@@ -299,8 +299,7 @@ pub fn run(data: &[u8]) {
                         let length = (p[k][0] - p[k - 1][0]).hypot(p[k][1] - p[k - 1][1]);
                         let off = (length - model.l[k - 1]).abs();
                         assert!(
-                            off <= model.tol + 8.0 * crate::EPS * model.outer
-                                || crate::known_closure_fault(&model, &p, k),
+                            off <= model.tol + 8.0 * crate::EPS * model.outer,
                             "{what}: solve_one's link {k} off by {:e} x reach",
                             off / model.outer
                         );
@@ -364,11 +363,8 @@ fn check_row(
     if let (Some(limits), true) = (limits, status != 3) {
         for k in 0..model.n {
             let theta = if k == 0 { q[0] } else { q[k] - q[k - 1] };
-            // Known finding (fuzz/README.md): the kernel squares violations, so one below
-            // about 1e-162 rad counts as none; PLANARIK_FUZZ_ALL=1 holds it to `within`.
-            let allowed = if crate::everything() { 0.0 } else { 1e-150 };
             assert!(
-                limits.violation(k, theta) <= allowed,
+                limits.violation(k, theta) == 0.0,
                 "{what}: status {status} but joint {k} at {theta} is outside {:?}",
                 limits.bounds(k)
             );

@@ -295,7 +295,7 @@ fn check_joint_points(what: &str, model: &Model, points: &[f64], t: [f64; 2], st
         let length = (p[k][0] - p[k - 1][0]).hypot(p[k][1] - p[k - 1][1]);
         let off = (length - model.l[k - 1]).abs();
         assert!(
-            off <= slack || crate::known_closure_fault(model, &p, k),
+            off <= slack,
             "{what}: link {k} has length {:e}, not {:e}: off by {:e} x reach (status {status})",
             model.up(length),
             model.up(model.l[k - 1]),

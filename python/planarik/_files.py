@@ -113,3 +113,28 @@ def check_writable(out: str | os.PathLike, option: str = "--out") -> Path:
     finally:
         _remove(probe)
     return out
+
+
+def check_folder(out: str | os.PathLike, option: str = "--out") -> Path:
+    """Fail unless files can be written in folder ``out`` (made later if it is missing):
+    checked before any work, nothing left.
+
+    Refuses a path that is, or runs through, something other than a folder, and a place where
+    no file (or missing folder) can be made, tried with a hidden probe file in ``out`` or in
+    its nearest existing parent. Raises OSError with a one-line message naming ``option``.
+    """
+    out = Path(out)
+    existing = next(folder for folder in (out, *out.parents, Path(".")) if folder.exists())
+    if not existing.is_dir():
+        raise NotADirectoryError(f"{option} {out}: {existing} is not a folder")
+    probe = _temporary_name(existing / out.name, "probe")
+    try:
+        os.close(_create(probe))
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise PermissionError(
+            f"{option} {out}: cannot write in folder {existing} ({reason})"
+        ) from None
+    finally:
+        _remove(probe)
+    return out

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from .. import paper
+from .._files import check_folder
 from ..arm import Plan
+from ._common import InputFileError, guarded
 
 ROW_LABELS = ("start",) + tuple(f"point {i}" for i in range(2, 11)) + ("target",)
 
@@ -24,12 +27,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         ),
     )
     parser.add_argument(
-        "--out", type=Path, default=Path("paper-figures"), help="folder for the PNG figures"
+        "--out",
+        type=Path,
+        default=Path("paper-figures"),
+        help="folder for the PNG figures (a folder this run makes is removed again on Ctrl-C)",
     )
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    return guarded("paper", _run, args)
+
+
+def _run(args: argparse.Namespace) -> int:
+    try:
+        check_folder(args.out)
+    except OSError as exc:
+        raise InputFileError(str(exc)) from None
     data = paper.published()
     ex = paper.example(data)
     plans = paper.plans(ex)
@@ -203,8 +217,30 @@ def _figures(ex: paper.Example, plans: dict[str, Plan], out: Path) -> None:
         return
     from .. import plot
 
+    created = _make_folders(out)
+    written: list[Path] = []
+    try:
+        _write_figures(plot, ex, plans, out, written)
+    except BaseException:  # Ctrl-C or a failure: a folder this run made goes again, whole
+        if created:
+            for path in written:
+                path.unlink(missing_ok=True)
+            for folder in created:
+                with contextlib.suppress(OSError):  # not empty: someone else wrote there too
+                    folder.rmdir()
+        raise
+    print("\nFigures written:\n" + "\n".join(f"  {path}" for path in written))
+
+
+def _make_folders(out: Path) -> list[Path]:
+    """Make ``out`` and its missing parents; the folders made, deepest first."""
+    missing = [folder for folder in (out, *out.parents) if not folder.exists()]
     out.mkdir(parents=True, exist_ok=True)
-    written = []
+    return missing
+
+
+def _write_figures(plot, ex: paper.Example, plans: dict[str, Plan], out: Path, written) -> None:
+    """Write the figures into ``out``, appending each path to ``written`` once it is whole."""
     fig = plot.plot_pose(ex.arm, ex.q0, label="initial pose")
     ax = fig.axes[0]
     ax.plot(*ex.path.T, "o--", color=plot.PATH_COLOR, ms=4, label="path points")
@@ -226,7 +262,6 @@ def _figures(ex: paper.Example, plans: dict[str, Plan], out: Path) -> None:
     fig = plot.plot_manipulability(plans)
     fig.axes[0].set_title("Manipulability along the path (Fig. 16)")
     written.append(_save(plot, fig, out / "fig16_manipulability.png"))
-    print("\nFigures written:\n" + "\n".join(f"  {path}" for path in written))
 
 
 def _save(plot, fig, path: Path) -> Path:

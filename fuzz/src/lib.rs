@@ -422,13 +422,11 @@ pub fn arm(r: &mut Reader, max_n: usize) -> ArmSpec {
             1e308,
         ];
         let lengths = (0..n)
-            .map(|_| {
-                match r.byte() % 4 {
-                    0 => r.pick(&specials),
-                    1 => r.raw().abs(),
-                    2 => 10f64.powf(r.range(-323.0, 308.0)),
-                    _ => 1.0,
-                }
+            .map(|_| match r.byte() % 4 {
+                0 => r.pick(&specials),
+                1 => r.raw().abs(),
+                2 => 10f64.powf(r.range(-323.0, 308.0)),
+                _ => 1.0,
             })
             .collect();
         return ArmSpec {

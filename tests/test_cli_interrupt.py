@@ -193,3 +193,47 @@ def test_ctrl_c_in_paper_keeps_an_existing_folder_and_its_files(tmp_path):
     status, _, err = _interrupt("savefig", ["paper", "--out", "figs"], tmp_path)
     _assert_interrupted(status, err)
     assert _files(tmp_path) == ["figs", "figs/notes.txt"]
+
+
+# The `planarik` script's entry point, with the import of planarik held up half-way: the
+# SIGINT lands before planarik.cli exists, so only planarik_cli can catch it.
+ENTRY_CHILD = textwrap.dedent(
+    """
+    import importlib.abc, signal, sys, time
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    class HoldUp(importlib.abc.MetaPathFinder):
+        def find_spec(self, name, path=None, target=None):
+            if name == "planarik.errors":  # planarik's __init__ is running
+                print("ready", flush=True)
+                time.sleep(600)  # the SIGINT ends this
+            return None
+
+    sys.meta_path.insert(0, HoldUp())
+    from importlib.metadata import entry_points
+    (script,) = entry_points(group="console_scripts", name="planarik")
+    sys.argv = ["planarik", "paper", "--out", "figs"]
+    sys.exit(script.load()())
+    """
+)
+
+
+def test_ctrl_c_while_the_planarik_script_imports_planarik(tmp_path):
+    child = subprocess.Popen(
+        [sys.executable, "-c", ENTRY_CHILD],
+        cwd=tmp_path,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert child.stdout.readline() == "ready\n", child.communicate(timeout=HANG_GUARD)
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=HANG_GUARD)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()
+    _assert_interrupted(child.returncode, err)
+    assert _files(tmp_path) == []

@@ -1,7 +1,9 @@
 """The ``planarik`` command line: one subcommand per module in :mod:`planarik.commands`.
 
 Ctrl-C in any command prints one line, ``interrupted``, on stderr and exits with status 130 (no
-traceback); outputs are written atomically, so no partial or temporary file is left. A second
+traceback; :mod:`planarik_cli`, the ``planarik`` script's entry point, catches one while this
+package is still being imported); outputs are written atomically, so no partial or temporary
+file is left. A second
 Ctrl-C while the first is being handled is ignored, so the clean-up cannot be cut short.
 """
 
@@ -12,6 +14,9 @@ import signal
 import sys
 import threading
 from collections.abc import Sequence
+
+from planarik_cli import EXIT_INTERRUPTED as EXIT_INTERRUPTED  # re-exported: part of the API
+from planarik_cli import interrupted
 
 from . import __version__
 from .commands import batch, paper, plan
@@ -31,25 +36,18 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-EXIT_INTERRUPTED = 130
-"""Exit status after Ctrl-C: 128 + SIGINT, as a shell reports a process that SIGINT ended."""
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit code.
 
     0 on success, 2 with a one-line message on bad input, 130 after Ctrl-C.
     """
-    previous = _catch_sigint_once()
+    previous = None
     try:
+        previous = _catch_sigint_once()
         args = build_parser().parse_args(argv)
         return int(args.func(args))
     except KeyboardInterrupt:
-        try:
-            print("interrupted", file=sys.stderr)
-        except (OSError, ValueError):  # stderr closed or gone: the status still says it
-            pass
-        return EXIT_INTERRUPTED
+        return interrupted()
     finally:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)

@@ -125,3 +125,38 @@ def test_a_tiny_arm_with_its_target_next_to_the_base_keeps_its_links(distance):
     sol = planarik.PlanarArm(lengths).solve([distance, distance], [1e-300, 1e-300])
     links = np.linalg.norm(np.diff(sol.joint_points, axis=0), axis=1)
     assert np.abs(links - lengths).max() <= 1e-12 * lengths.sum()
+
+
+def mp_end_effector(lengths, q):
+    """The end effector at 50 digits, from the link angles."""
+    x = sum(mpmath.mpf(float(a)) * mpmath.cos(mpmath.mpf(float(t))) for a, t in zip(lengths, q))
+    y = sum(mpmath.mpf(float(a)) * mpmath.sin(mpmath.mpf(float(t))) for a, t in zip(lengths, q))
+    return x, y
+
+
+HUGE_ARM = [1.6184066e305, 2.44343055e-2, 2.94442163]  # a hole of radius 1.6184066e305 - 2.97
+
+
+@pytest.mark.parametrize(
+    ("target", "angle"),
+    [((1e-300, 1e-300), np.pi / 4), ((-3e-290, 0.0), np.pi), ((0.0, -5e-324), -np.pi / 2)],
+)
+def test_a_target_next_to_a_huge_arms_base_is_clamped_along_its_direction(target, angle):
+    # Found by the Python fuzzer: in internal units (reach about 1) the target underflowed to 0,
+    # so the clamp lost its direction and the end effector landed 1.2e305 from the nearest point.
+    inner = mpmath.mpf(2 * HUGE_ARM[0]) - sum(mpmath.mpf(a) for a in HUGE_ARM)
+    nearest = (inner * mpmath.cos(angle), inner * mpmath.sin(angle))
+    batch = planarik.solve_batch(HUGE_ARM, [0.1, 0.2, 0.3], [target], unreachable="clamp")
+    plan = planarik.plan_batch(
+        HUGE_ARM, [0.1, 0.2, 0.3], [[target, target]], seeding="previous", unreachable="clamp"
+    )
+    single = planarik.PlanarArm(HUGE_ARM).solve(target, [0.1, 0.2, 0.3], unreachable="clamp")
+    for q, status in [
+        (batch.link_angles[0], batch.status[0]),
+        (plan.link_angles[0, 1], plan.status[0, 1]),
+        (single.link_angles, single.status),
+    ]:
+        assert status == planarik.STATUS_CLAMPED
+        x, y = mp_end_effector(HUGE_ARM, q)
+        miss = mpmath.hypot(x - nearest[0], y - nearest[1])
+        assert miss <= 1e-12 * sum(HUGE_ARM)

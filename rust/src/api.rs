@@ -306,7 +306,7 @@ fn refuse_unreachable(
     index: impl Fn(usize) -> Vec<usize>,
 ) -> Result<()> {
     for (row, xy) in targets.chunks_exact(2).enumerate() {
-        let target = chain.internal(Vec2::new(xy[0], xy[1]));
+        let target = engine::internal(chain, Vec2::new(xy[0], xy[1]));
         let lanes = P::new(F([target.x]), F([target.y]));
         if !goal(chain, lanes, P::zero()).reachable.get(0) {
             let (inner, outer) = chain.workspace();

@@ -188,17 +188,28 @@ fn targets<const W: usize>(
     P::new(F::from_fn(|i| points[i].x), F::from_fn(|i| points[i].y))
 }
 
-/// A user point in internal units. A target far beyond a tiny arm's reach can overflow there:
-/// it keeps its direction at a distance that is still far beyond the reach.
+/// A user point in internal units, where the reach is in `[1, 2)`.
+///
+/// Scaling can lose a target's direction, which a clamp needs: a target far beyond a tiny
+/// arm's reach can overflow, and one next to a huge arm's base can underflow (to zero, or to
+/// subnormals with few bits left). Such a target keeps its direction, at `1e300` (still far
+/// beyond the reach) or at `NEXT_TO_THE_BASE` (still far inside the `1e-12` reach tolerance of
+/// the base, so it is reached or clamped as before).
 #[inline(always)]
 pub(crate) fn internal(chain: &Chain, p: crate::Vec2) -> crate::Vec2 {
     let scaled = chain.internal(p);
-    if scaled.x.is_finite() && scaled.y.is_finite() {
+    let size = scaled.x.abs().max(scaled.y.abs());
+    if (NEXT_TO_THE_BASE..=f64::MAX).contains(&size) || (p.x == 0.0 && p.y == 0.0) {
         return scaled;
     }
     let largest = p.x.abs().max(p.y.abs());
-    p / largest * 1e300
+    let distance = if size > 1.0 { 1e300 } else { NEXT_TO_THE_BASE };
+    p / largest * distance
 }
+
+/// The distance, in internal units, below which a target's direction may have lost bits to
+/// scaling: far above the subnormals, far below any tolerance.
+const NEXT_TO_THE_BASE: f64 = 1e-270;
 
 /// The outputs of independent rows: link angles `(rows, n)`, statuses and, for plans,
 /// manipulability.

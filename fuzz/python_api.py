@@ -720,10 +720,12 @@ def _check_points(lengths, q, points):
     tol = _tol(lengths)
     err = np.abs(pts[:, -1, :] - _end_effector(lengths, q)).max()
     assert err <= tol, f"end effector of the joint points off by {err:.3g} (tolerance {tol:.3g})"
-    links = np.diff(pts, axis=1)
+    # In units of the reach's power of two (exact): a link of DBL_MAX, measured in user units,
+    # can overflow to inf by one rounding.
     scale = _power_of_two(lengths)
-    got = np.hypot(links[..., 0] / scale, links[..., 1] / scale) * scale
-    err = np.abs(got - lengths).max()
+    links = np.diff(pts / scale, axis=1)
+    got = np.hypot(links[..., 0], links[..., 1])
+    err = np.abs(got - lengths / scale).max() * scale
     assert err <= tol, f"a link length off by {err:.3g}"
 
 

@@ -308,8 +308,10 @@ fn check_joint_points(what: &str, model: &Model, points: &[f64], t: [f64; 2], st
         Some(g) => (end[0] - g[0]).hypot(end[1] - g[1]),
         None => (end[0].hypot(end[1]) - radius).abs(),
     };
+    // The points are in user units, where an arm of subnormal lengths rounds each coordinate
+    // to a multiple of the smallest subnormal (`tiny` here): up to half of one each.
     assert!(
-        miss <= allowed + 4.0 * EPS * model.outer,
+        miss <= allowed + 4.0 * EPS * model.outer + model.tiny,
         "{what}: the last joint point misses the goal by {:e} x reach (status {status})",
         miss / model.outer
     );

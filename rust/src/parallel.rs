@@ -9,7 +9,7 @@
 use crate::error::{Error, Result};
 use rayon::{ThreadPool, ThreadPoolBuilder};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Arc, Condvar, Mutex};
+use std::sync::{Arc, Barrier, Condvar, Mutex};
 use std::time::Duration;
 
 /// Output rows of a row-major buffer: `data.len() / width` rows of `width` entries.
@@ -231,13 +231,48 @@ fn pool(threads: Option<usize>) -> Result<Arc<ThreadPool>> {
     Ok(Arc::clone(&pools.sized[pools.sized.len() - 1].1))
 }
 
+/// A pool of `size` threads, refused cleanly when the process runs out of room for them.
+///
+/// The threads start one at a time: each is spawned only once the one before is running, past
+/// the allocations a new thread makes (its thread-local data). So when the address space runs
+/// out, it is a thread's stack that cannot be mapped, which is an error here, and not a running
+/// thread's allocation, which aborts the process. rayon then stops the threads that did start;
+/// they are joined before the error returns, so their stacks are released and the caller can
+/// allocate again at once.
 fn build(size: usize) -> Result<Arc<ThreadPool>> {
-    ThreadPoolBuilder::new()
+    let mut started = Vec::new();
+    let built = ThreadPoolBuilder::new()
         .num_threads(size)
         .thread_name(|i| format!("planarik-{i}"))
-        .build()
-        .map(Arc::new)
-        .map_err(|e| Error::ThreadPool(format!("{size} threads: {e}")))
+        .spawn_handler(|thread| {
+            let mut builder = std::thread::Builder::new();
+            if let Some(name) = thread.name() {
+                builder = builder.name(name.to_owned());
+            }
+            if let Some(bytes) = thread.stack_size() {
+                builder = builder.stack_size(bytes);
+            }
+            let running = Arc::new(Barrier::new(2));
+            let signal = Arc::clone(&running);
+            started.push(builder.spawn(move || {
+                signal.wait();
+                thread.run()
+            })?);
+            running.wait();
+            Ok(())
+        })
+        .build();
+    match built {
+        // The threads live as long as the pool, detached, as rayon's own would be.
+        Ok(pool) => Ok(Arc::new(pool)),
+        Err(e) => {
+            for thread in started {
+                // A worker that panicked has nothing to report: the pool is refused either way.
+                let _ = thread.join();
+            }
+            Err(Error::ThreadPool(format!("{size} threads: {e}")))
+        }
+    }
 }
 
 /// The number of cores this process may run on.

@@ -77,3 +77,22 @@ def test_unaligned_float64_input_is_copied_not_refused():
     np.testing.assert_array_equal(
         result.status, planarik.solve_batch(LENGTHS, np.zeros(5), np.zeros((5, 2))).status
     )
+
+
+def test_repr_builds_the_same_arm_with_every_option():
+    from math import inf
+
+    plain = planarik.PlanarArm(LENGTHS)
+    assert repr(plain) == f"PlanarArm({list(LENGTHS)})"
+    arm = planarik.PlanarArm(
+        LENGTHS,
+        limits=[[-inf, inf]] + [[-1.5, 1.5]] * 4,
+        joint_offsets=[0.1, 0.0, -0.2, 0.0, 0.3],
+        joint_signs=[1, -1, 1, 1, -1],
+        height=0.25,
+        base_offset=[0.5, -0.5],
+    )
+    again = eval(repr(arm), {"PlanarArm": planarik.PlanarArm, "inf": inf})
+    for name in ("lengths", "limits", "joint_offsets", "joint_signs", "base_offset"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(arm, name), err_msg=name)
+    assert again.height == arm.height == 0.25

@@ -213,9 +213,16 @@ class PlanarArm:
         return self._core.reach
 
     def __repr__(self) -> str:
-        if self._limits is None:
-            return f"PlanarArm({self._lengths.tolist()})"
-        return f"PlanarArm({self._lengths.tolist()}, limits={self._limits.tolist()})"
+        # The call that builds this arm again: the lengths and every option not at its default.
+        options = {
+            "limits": None if self._limits is None else self._limits.tolist(),
+            "joint_offsets": self._joint_offsets.tolist() if self._joint_offsets.any() else None,
+            "joint_signs": None if (self._joint_signs == 1).all() else self._joint_signs.tolist(),
+            "height": self._height or None,
+            "base_offset": self._base_offset.tolist() if self._base_offset.any() else None,
+        }
+        shown = "".join(f", {k}={v!r}" for k, v in options.items() if v is not None)
+        return f"PlanarArm({self._lengths.tolist()}{shown})"
 
     def fk(self, q: np.ndarray) -> np.ndarray:
         """Joint points ``(..., n + 1, 2)`` of link angles ``q`` ``(..., n)``."""

@@ -683,6 +683,35 @@ pub fn check_angles(what: &str, q: &[f64]) {
     }
 }
 
+/// Checks that joint points (user units, `(n + 1, 2)` flat) keep every link's length to
+/// `1e-12 R_n`, plus `rounding` (scaled units) and what user units lose: an arm of subnormal
+/// lengths rounds each coordinate to a multiple of the smallest subnormal. Returns the points,
+/// scaled.
+pub fn check_link_lengths(
+    what: &str,
+    model: &Model,
+    points: &[f64],
+    rounding: f64,
+) -> Vec<[f64; 2]> {
+    let p: Vec<[f64; 2]> = points
+        .chunks_exact(2)
+        .map(|xy| [model.down(xy[0]), model.down(xy[1])])
+        .collect();
+    let slack = model.tol + rounding + 4.0 * model.tiny;
+    for k in 1..p.len() {
+        let length = (p[k][0] - p[k - 1][0]).hypot(p[k][1] - p[k - 1][1]);
+        let off = (length - model.l[k - 1]).abs();
+        assert!(
+            off <= slack,
+            "{what}: link {k} has length {:e}, not {:e}: off by {:e} x reach",
+            model.up(length),
+            model.up(model.l[k - 1]),
+            off / model.outer
+        );
+    }
+    p
+}
+
 /// The point a solved (status 0) or clamped (status 1) row's end effector must be on, and how
 /// far from it the end effector may be (scaled): the target itself, or its projection onto the
 /// nearer workspace circle. `None`: only the distance from the base can be checked (a target at

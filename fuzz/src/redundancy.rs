@@ -290,20 +290,9 @@ pub fn run(data: &[u8]) {
                     policy,
                 );
                 if code != 2 {
-                    let p: Vec<[f64; 2]> = single
-                        .joint_points
-                        .chunks_exact(2)
-                        .map(|xy| [model.down(xy[0]), model.down(xy[1])])
-                        .collect();
-                    for k in 1..=n {
-                        let length = (p[k][0] - p[k - 1][0]).hypot(p[k][1] - p[k - 1][1]);
-                        let off = (length - model.l[k - 1]).abs();
-                        assert!(
-                            off <= model.tol + 8.0 * crate::EPS * model.outer,
-                            "{what}: solve_one's link {k} off by {:e} x reach",
-                            off / model.outer
-                        );
-                    }
+                    let what = format!("{what}, solve_one");
+                    let rounding = 8.0 * crate::EPS * model.outer;
+                    crate::check_link_lengths(&what, &model, &single.joint_points, rounding);
                 }
                 if let (Some(q), Some(status)) = (&q, &status) {
                     assert_eq!(code, status[i], "{what}: solve_one's status differs");

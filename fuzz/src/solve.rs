@@ -285,23 +285,8 @@ fn check_joint_points(what: &str, model: &Model, points: &[f64], t: [f64; 2], st
         "{what}: the base is at {:?}",
         &points[..2]
     );
-    let p: Vec<[f64; 2]> = points
-        .chunks_exact(2)
-        .map(|xy| [model.down(xy[0]), model.down(xy[1])])
-        .collect();
     // Each coordinate difference rounds once (at most eps R'), the hypot once more.
-    let slack = model.tol + 4.0 * EPS * model.outer + 4.0 * model.tiny;
-    for k in 1..=n {
-        let length = (p[k][0] - p[k - 1][0]).hypot(p[k][1] - p[k - 1][1]);
-        let off = (length - model.l[k - 1]).abs();
-        assert!(
-            off <= slack,
-            "{what}: link {k} has length {:e}, not {:e}: off by {:e} x reach (status {status})",
-            model.up(length),
-            model.up(model.l[k - 1]),
-            off / model.outer
-        );
-    }
+    let p = crate::check_link_lengths(what, model, points, 4.0 * EPS * model.outer);
     let (goal, allowed, radius) = crate::goal(model, t, status == 1);
     let end = p[n];
     let miss = match goal {

@@ -720,8 +720,8 @@ def _check_points(lengths, q, points):
     tol = _tol(lengths)
     err = np.abs(pts[:, -1, :] - _end_effector(lengths, q)).max()
     assert err <= tol, f"end effector of the joint points off by {err:.3g} (tolerance {tol:.3g})"
-    # In units of the reach's power of two (exact): a link of DBL_MAX, measured in user units,
-    # can overflow to inf by one rounding.
+    # In units of a power of two near the longest link (exact): a link of DBL_MAX, measured in
+    # user units, can overflow to inf by one rounding.
     scale = _power_of_two(lengths)
     links = np.diff(pts / scale, axis=1)
     got = np.hypot(links[..., 0], links[..., 1])

@@ -21,7 +21,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import planarik
-from planarik._files import check_writable, open_atomically, write_atomically
+from planarik._files import check_folder, check_writable, open_atomically, write_atomically
 from planarik.cli import main
 from planarik.commands._common import InputFileError, load_array
 
@@ -185,6 +185,15 @@ def test_paper_refuses_a_folder_it_cannot_make_before_any_work(capsys):
     captured = capsys.readouterr()
     assert captured.out == ""
     assert "--out /proc/planarik-figs/deeper: cannot write in folder /proc" in captured.err
+
+
+@pytest.mark.parametrize("where", [".", "", "long", "new/deeper"])
+def test_check_folder_takes_any_folder_name(tmp_path, monkeypatch, where):
+    # "." and "" have no name to build a probe from; a 250-character name has no room for one.
+    monkeypatch.chdir(tmp_path)
+    where = "f" * 250 if where == "long" else where
+    assert check_folder(where) == Path(where)
+    assert _names(tmp_path) == []  # the probe is gone, and nothing was made
 
 
 def test_check_writable_leaves_nothing_behind(tmp_path):

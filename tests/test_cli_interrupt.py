@@ -186,6 +186,21 @@ def test_ctrl_c_after_paper_wrote_a_figure_removes_the_folders_it_made(tmp_path)
     assert _files(tmp_path) == []
 
 
+def test_ctrl_c_in_paper_into_a_dotdot_path_empties_no_folder_that_existed(tmp_path):
+    pytest.importorskip("matplotlib")
+    (tmp_path / "figs").mkdir()
+    (tmp_path / "figs" / "fig16_manipulability.png").write_bytes(b"the user's figure")
+    status, _, err = _interrupt("second savefig", ["paper", "--out", "figs/new/.."], tmp_path)
+    _assert_interrupted(status, err)
+    # The first figure went into figs (an existing folder) and stays; figs/new is gone again.
+    assert _files(tmp_path) == [
+        "figs",
+        "figs/fig11-12_initial_pose_and_path.png",
+        "figs/fig16_manipulability.png",
+    ]
+    assert (tmp_path / "figs" / "fig16_manipulability.png").read_bytes() == b"the user's figure"
+
+
 def test_ctrl_c_in_paper_keeps_an_existing_folder_and_its_files(tmp_path):
     pytest.importorskip("matplotlib")
     (tmp_path / "figs").mkdir()

@@ -160,3 +160,13 @@ def test_a_target_next_to_a_huge_arms_base_is_clamped_along_its_direction(target
         x, y = mp_end_effector(HUGE_ARM, q)
         miss = mpmath.hypot(x - nearest[0], y - nearest[1])
         assert miss <= 1e-12 * sum(HUGE_ARM)
+
+
+def test_a_target_next_to_a_huge_arms_base_is_still_solved_without_a_hole():
+    # The same underflow without a hole: the target, moved out along its direction to stay
+    # representable, is still within the 1e-12 x reach tolerance, and reached.
+    lengths = [1e305, 1e305]
+    result = planarik.solve_batch(lengths, [0.1, 0.2], [[1e-300, 1e-300]])
+    assert result.status[0] == planarik.STATUS_SOLVED
+    x, y = mp_end_effector(lengths, result.link_angles[0])
+    assert mpmath.hypot(x - mpmath.mpf(1e-300), y - mpmath.mpf(1e-300)) <= 1e-12 * 2e305

@@ -286,7 +286,8 @@ fn check_joint_points(what: &str, model: &Model, points: &[f64], t: [f64; 2], st
         &points[..2]
     );
     // Each coordinate difference rounds once (at most eps R'), the hypot once more.
-    let p = crate::check_link_lengths(what, model, points, 4.0 * EPS * model.outer);
+    let what = format!("{what} (status {status})");
+    let p = crate::check_link_lengths(&what, model, points, 4.0 * EPS * model.outer);
     let (goal, allowed, radius) = crate::goal(model, t, status == 1);
     let end = p[n];
     let miss = match goal {

@@ -124,10 +124,11 @@ def check_folder(out: str | os.PathLike, option: str = "--out") -> Path:
     its nearest existing parent. Raises OSError with a one-line message naming ``option``.
     """
     out = Path(out)
-    existing = next(folder for folder in (out, *out.parents, Path(".")) if folder.exists())
+    existing = next(folder for folder in (out, *out.parents) if folder.exists())
     if not existing.is_dir():
         raise NotADirectoryError(f"{option} {out}: {existing} is not a folder")
-    probe = _temporary_name(existing / out.name, "probe")
+    # Not named after `out`: "." and "/" have no name, and a long one would make too long a name.
+    probe = existing / f".planarik.{secrets.token_hex(6)}.probe"
     try:
         os.close(_create(probe))
     except OSError as exc:

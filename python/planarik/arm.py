@@ -218,7 +218,7 @@ class PlanarArm:
             "limits": None if self._limits is None else self._limits.tolist(),
             "joint_offsets": self._joint_offsets.tolist() if self._joint_offsets.any() else None,
             "joint_signs": None if (self._joint_signs == 1).all() else self._joint_signs.tolist(),
-            "height": self._height or None,
+            "height": None if self._height == 0 else self._height,
             "base_offset": self._base_offset.tolist() if self._base_offset.any() else None,
         }
         shown = "".join(f", {k}={v!r}" for k, v in options.items() if v is not None)

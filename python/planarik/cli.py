@@ -3,8 +3,8 @@
 Ctrl-C in any command prints one line, ``interrupted``, on stderr and exits with status 130 (no
 traceback; :mod:`planarik_cli`, the ``planarik`` script's entry point, catches one while this
 package is still being imported); outputs are written atomically, so no partial or temporary
-file is left. A second
-Ctrl-C while the first is being handled is ignored, so the clean-up cannot be cut short.
+file is left. A second Ctrl-C while the first is being handled is ignored, so the clean-up
+cannot be cut short.
 """
 
 from __future__ import annotations

@@ -188,13 +188,13 @@ fn targets<const W: usize>(
     P::new(F::from_fn(|i| points[i].x), F::from_fn(|i| points[i].y))
 }
 
-/// A user point in internal units, where the reach is in `[1, 2)`.
+/// A user point in internal units (the chain's power-of-two scale, see `Chain`).
 ///
 /// Scaling can lose a target's direction, which a clamp needs: a target far beyond a tiny
 /// arm's reach can overflow, and one next to a huge arm's base can underflow (to zero, or to
 /// subnormals with few bits left). Such a target keeps its direction, at `1e300` (still far
 /// beyond the reach) or at `NEXT_TO_THE_BASE` (still far inside the `1e-12` reach tolerance of
-/// the base, so it is reached or clamped as before).
+/// the base, as an internal reach is at least `2^-300`: so it is reached or clamped as before).
 #[inline(always)]
 pub(crate) fn internal(chain: &Chain, p: crate::Vec2) -> crate::Vec2 {
     let scaled = chain.internal(p);

@@ -9,7 +9,7 @@
 use crate::error::{Error, Result};
 use rayon::{ThreadPool, ThreadPoolBuilder};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Arc, Barrier, Condvar, Mutex};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::Duration;
 
 /// Output rows of a row-major buffer: `data.len() / width` rows of `width` entries.
@@ -234,16 +234,24 @@ fn pool(threads: Option<usize>) -> Result<Arc<ThreadPool>> {
 /// A pool of `size` threads, refused cleanly when the process runs out of room for them.
 ///
 /// The threads start one at a time: each is spawned only once the one before is running, past
-/// the allocations a new thread makes (its thread-local data). So when the address space runs
-/// out, it is a thread's stack that cannot be mapped, which is an error here, and not a running
-/// thread's allocation, which aborts the process. rayon then stops the threads that did start;
-/// they are joined before the error returns, so their stacks are released and the caller can
-/// allocate again at once.
+/// the allocations a new worker makes (its thread-local data, rayon's queues). So when the
+/// address space runs out, it is a thread's stack that cannot be mapped, which is an error here,
+/// and not a running thread's allocation, which aborts the process. rayon then stops the
+/// threads that did start; they are joined before the error returns, so their stacks are given
+/// back (but for the few the C library keeps for later threads).
 fn build(size: usize) -> Result<Arc<ThreadPool>> {
+    let running = Arc::new((Mutex::new(0usize), Condvar::new()));
+    let count = Arc::clone(&running);
     let mut started = Vec::new();
     let built = ThreadPoolBuilder::new()
         .num_threads(size)
         .thread_name(|i| format!("planarik-{i}"))
+        // Called by each worker once it is set up, before it looks for work.
+        .start_handler(move |_| {
+            let (workers, changed) = &*count;
+            *workers.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+            changed.notify_all();
+        })
         .spawn_handler(|thread| {
             let mut builder = std::thread::Builder::new();
             if let Some(name) = thread.name() {
@@ -252,13 +260,12 @@ fn build(size: usize) -> Result<Arc<ThreadPool>> {
             if let Some(bytes) = thread.stack_size() {
                 builder = builder.stack_size(bytes);
             }
-            let running = Arc::new(Barrier::new(2));
-            let signal = Arc::clone(&running);
-            started.push(builder.spawn(move || {
-                signal.wait();
-                thread.run()
-            })?);
-            running.wait();
+            started.push(builder.spawn(|| thread.run())?);
+            let (workers, changed) = &*running;
+            let mut workers = workers.lock().unwrap_or_else(|e| e.into_inner());
+            while *workers < started.len() {
+                workers = changed.wait(workers).unwrap_or_else(|e| e.into_inner());
+            }
             Ok(())
         })
         .build();

@@ -217,36 +217,53 @@ def _figures(ex: paper.Example, plans: dict[str, Plan], out: Path) -> None:
         return
     from .. import plot
 
-    created = _make_folders(out)
+    # What to undo on Ctrl-C or a failure: the folders this run makes (emptied first, if `out`
+    # itself is one of them: its figures are this run's; `..` resolved, so that a folder that
+    # exists is never emptied).
+    fresh = not out.resolve().exists()
+    missing = [folder for folder in (out, *out.parents) if not folder.exists()]
     written: list[Path] = []
     try:
-        _write_figures(plot, ex, plans, out, written)
-    except BaseException:  # Ctrl-C or a failure: a folder this run made goes again, whole
-        if created:
+        out.mkdir(parents=True, exist_ok=True)
+        for name, make_figure in _paper_figures(plot, ex, plans):
+            path = out / name
+            written.append(path)  # before it is saved: a Ctrl-C right after the save, too
+            plot.save(make_figure(), path)
+    except BaseException:
+        if fresh:
             for path in written:
                 path.unlink(missing_ok=True)
-            for folder in created:
-                with contextlib.suppress(OSError):  # not empty: someone else wrote there too
-                    folder.rmdir()
+        for folder in missing:
+            with contextlib.suppress(OSError):  # not empty: it is not only this run's
+                folder.rmdir()
         raise
     print("\nFigures written:\n" + "\n".join(f"  {path}" for path in written))
 
 
-def _make_folders(out: Path) -> list[Path]:
-    """Make ``out`` and its missing parents; the folders made, deepest first."""
-    missing = [folder for folder in (out, *out.parents) if not folder.exists()]
-    out.mkdir(parents=True, exist_ok=True)
-    return missing
+def _paper_figures(plot, ex: paper.Example, plans: dict[str, Plan]):
+    """``(file name, function that draws the figure)`` for each of the paper's figures."""
 
+    def pose_and_path():
+        fig = plot.plot_pose(ex.arm, ex.q0, label="initial pose")
+        ax = fig.axes[0]
+        ax.plot(*ex.path.T, "o--", color=plot.PATH_COLOR, ms=4, label="path points")
+        ax.legend(loc="best")
+        ax.set_title("Initial pose and the desired path (paper Figs. 11-12)")
+        return fig
 
-def _write_figures(plot, ex: paper.Example, plans: dict[str, Plan], out: Path, written) -> None:
-    """Write the figures into ``out``, appending each path to ``written`` once it is whole."""
-    fig = plot.plot_pose(ex.arm, ex.q0, label="initial pose")
-    ax = fig.axes[0]
-    ax.plot(*ex.path.T, "o--", color=plot.PATH_COLOR, ms=4, label="path points")
-    ax.legend(loc="best")
-    ax.set_title("Initial pose and the desired path (paper Figs. 11-12)")
-    written.append(_save(plot, fig, out / "fig11-12_initial_pose_and_path.png"))
+    def plan_figure(seeding, title):
+        def draw():
+            fig = plot.plot_plan(plans[seeding])
+            fig.axes[0].set_title(title)
+            return fig
+
+        return draw
+
+    def manipulability():
+        fig = plot.plot_manipulability(plans)
+        fig.axes[0].set_title("Manipulability along the path (Fig. 16)")
+        return fig
+
     names = {
         "initial": "fig14_plan_initial_seeding.png",
         "previous": "fig15_plan_previous_seeding.png",
@@ -255,15 +272,7 @@ def _write_figures(plot, ex: paper.Example, plans: dict[str, Plan], out: Path, w
         "initial": "Proposed method: every point from q0 (Fig. 14)",
         "previous": "Sheng et al. 2006: each point from the previous (Fig. 15)",
     }
-    for seeding, plan in plans.items():
-        fig = plot.plot_plan(plan)
-        fig.axes[0].set_title(titles[seeding])
-        written.append(_save(plot, fig, out / names[seeding]))
-    fig = plot.plot_manipulability(plans)
-    fig.axes[0].set_title("Manipulability along the path (Fig. 16)")
-    written.append(_save(plot, fig, out / "fig16_manipulability.png"))
-
-
-def _save(plot, fig, path: Path) -> Path:
-    plot.save(fig, path)
-    return path
+    yield "fig11-12_initial_pose_and_path.png", pose_and_path
+    for seeding in plans:
+        yield names[seeding], plan_figure(seeding, titles[seeding])
+    yield "fig16_manipulability.png", manipulability

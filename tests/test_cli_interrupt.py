@@ -82,8 +82,13 @@ CHILD = textwrap.dedent(
 
 def _interrupt(where, argv, cwd):
     """Run the command, send SIGINT once it is in ``where``; (exit status, stdout, stderr)."""
+    return _interrupt_when_ready([sys.executable, "-c", CHILD, where, *argv], cwd)
+
+
+def _interrupt_when_ready(command, cwd):
+    """Run ``command``, send SIGINT once it prints ``ready``; (exit status, stdout, stderr)."""
     child = subprocess.Popen(
-        [sys.executable, "-c", CHILD, where, *argv],
+        command,
         cwd=cwd,
         stdin=subprocess.DEVNULL,
         stdout=subprocess.PIPE,
@@ -234,21 +239,6 @@ ENTRY_CHILD = textwrap.dedent(
 
 
 def test_ctrl_c_while_the_planarik_script_imports_planarik(tmp_path):
-    child = subprocess.Popen(
-        [sys.executable, "-c", ENTRY_CHILD],
-        cwd=tmp_path,
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        assert child.stdout.readline() == "ready\n", child.communicate(timeout=HANG_GUARD)
-        child.send_signal(signal.SIGINT)
-        out, err = child.communicate(timeout=HANG_GUARD)
-    finally:
-        if child.poll() is None:
-            child.kill()
-            child.communicate()
-    _assert_interrupted(child.returncode, err)
+    status, _, err = _interrupt_when_ready([sys.executable, "-c", ENTRY_CHILD], tmp_path)
+    _assert_interrupted(status, err)
     assert _files(tmp_path) == []

@@ -17,11 +17,11 @@ from pathlib import Path
 from typing import BinaryIO, Callable
 
 
-def _temporary_name(out: Path, kind: str = "tmp") -> Path:
+def _temporary_name(out: Path) -> Path:
     # Hidden, unique, and ending in the target's suffix in lower case, so a writer that picks
     # its format from the name (or appends a suffix it does not see, as np.savez does to a name
     # ending in ".NPZ") still writes this very file.
-    return out.with_name(f".{out.name}.{secrets.token_hex(6)}.{kind}{out.suffix.lower()}")
+    return out.with_name(f".{out.name}.{secrets.token_hex(6)}.tmp{out.suffix.lower()}")
 
 
 def _create(path: Path) -> int:
@@ -102,16 +102,7 @@ def check_writable(out: str | os.PathLike, option: str = "--out") -> Path:
         raise NotADirectoryError(f"{option} {out}: {folder} is not a folder")
     if out.exists() and not os.access(out, os.W_OK):
         raise PermissionError(f"{option} {out}: the existing file is read-only")
-    probe = _temporary_name(out, "probe")
-    try:
-        os.close(_create(probe))
-    except OSError as exc:
-        reason = exc.strerror or type(exc).__name__
-        raise PermissionError(
-            f"{option} {out}: cannot write in folder {folder} ({reason})"
-        ) from None
-    finally:
-        _remove(probe)
+    _probe(folder, f"{option} {out}")
     return out
 
 
@@ -127,15 +118,21 @@ def check_folder(out: str | os.PathLike, option: str = "--out") -> Path:
     existing = next(folder for folder in (out, *out.parents) if folder.exists())
     if not existing.is_dir():
         raise NotADirectoryError(f"{option} {out}: {existing} is not a folder")
-    # Not named after `out`: "." and "/" have no name, and a long one would make too long a name.
-    probe = existing / f".planarik.{secrets.token_hex(6)}.probe"
+    _probe(existing, f"{option} {out}")
+    return out
+
+
+def _probe(folder: Path, what: str) -> None:
+    """Fail unless a new file can be made in ``folder``: a hidden probe file, removed at once.
+
+    The probe is not named after the output: "." and "/" have no name, and a long one would
+    make too long a name.
+    """
+    probe = folder / f".planarik.{secrets.token_hex(6)}.probe"
     try:
         os.close(_create(probe))
     except OSError as exc:
         reason = exc.strerror or type(exc).__name__
-        raise PermissionError(
-            f"{option} {out}: cannot write in folder {existing} ({reason})"
-        ) from None
+        raise PermissionError(f"{what}: cannot write in folder {folder} ({reason})") from None
     finally:
         _remove(probe)
-    return out

@@ -196,6 +196,13 @@ def test_check_folder_takes_any_folder_name(tmp_path, monkeypatch, where):
     assert _names(tmp_path) == []  # the probe is gone, and nothing was made
 
 
+def test_check_writable_takes_a_long_file_name(tmp_path):
+    # A probe named after a 250-character output name was too long a name itself: refused.
+    out = tmp_path / ("f" * 246 + ".npz")
+    assert check_writable(out) == out
+    assert _names(tmp_path) == []
+
+
 def test_check_writable_leaves_nothing_behind(tmp_path):
     assert check_writable(tmp_path / "o.npz") == tmp_path / "o.npz"
     assert _names(tmp_path) == []

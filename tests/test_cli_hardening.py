@@ -196,11 +196,16 @@ def test_check_folder_takes_any_folder_name(tmp_path, monkeypatch, where):
     assert _names(tmp_path) == []  # the probe is gone, and nothing was made
 
 
-def test_check_writable_takes_a_long_file_name(tmp_path):
-    # A probe named after a 250-character output name was too long a name itself: refused.
+def test_a_long_file_name_is_checked_and_written(tmp_path):
+    # A probe or temporary file named after a 250-character output name was too long a name
+    # itself: the check refused it, or the write failed after all the work.
     out = tmp_path / ("f" * 246 + ".npz")
     assert check_writable(out) == out
     assert _names(tmp_path) == []
+    with open_atomically(out) as handle:
+        np.savez(handle, x=np.arange(3))
+    assert _names(tmp_path) == [out.name]
+    np.testing.assert_array_equal(np.load(out)["x"], np.arange(3))
 
 
 def test_check_writable_leaves_nothing_behind(tmp_path):

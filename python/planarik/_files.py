@@ -20,8 +20,9 @@ from typing import BinaryIO, Callable
 def _temporary_name(out: Path) -> Path:
     # Hidden, unique, and ending in the target's suffix in lower case, so a writer that picks
     # its format from the name (or appends a suffix it does not see, as np.savez does to a name
-    # ending in ".NPZ") still writes this very file.
-    return out.with_name(f".{out.name}.{secrets.token_hex(6)}.tmp{out.suffix.lower()}")
+    # ending in ".NPZ") still writes this very file. Not named after the target: a long name
+    # would make too long a name.
+    return out.with_name(f".planarik.{secrets.token_hex(6)}.tmp{out.suffix.lower()}")
 
 
 def _create(path: Path) -> int:

@@ -715,7 +715,9 @@ pub fn check_link_lengths(
 /// The point a solved (status 0) or clamped (status 1) row's end effector must be on, and how
 /// far from it the end effector may be (scaled): the target itself, or its projection onto the
 /// nearer workspace circle. `None`: only the distance from the base can be checked (a target at
-/// or next to the base, whose clamp direction comes from the seed).
+/// the base, whose clamp direction comes from the seed). A target next to the base, however
+/// close, has a direction, which the clamp must keep (the user's coordinates give it even where
+/// the scaled ones underflow).
 pub fn goal(model: &Model, t: [f64; 2], clamped: bool) -> (Option<[f64; 2]>, f64, f64) {
     let d = model.distance(t);
     // The kernel's own reach radii are off from the model's by up to `band`.
@@ -731,11 +733,11 @@ pub fn goal(model: &Model, t: [f64; 2], clamped: bool) -> (Option<[f64; 2]>, f64
     } else {
         model.inner
     };
-    if d.is_nan() || d <= 1e-200 {
+    if d.is_nan() || (t[0] == 0.0 && t[1] == 0.0) {
         return (None, slack, radius);
     }
-    // The direction from the user's coordinates (finite even where scaled ones overflow),
-    // dividing by the larger coordinate first so that huge targets stay finite.
+    // The direction from the user's coordinates (finite even where scaled ones overflow or
+    // underflow), dividing by the larger coordinate first so that huge targets stay finite.
     let largest = t[0].abs().max(t[1].abs());
     let (ux, uy) = (t[0] / largest, t[1] / largest);
     let norm = ux.hypot(uy);

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import functools
 import os
+import platform
+from pathlib import Path
 
 import numpy as np
 
@@ -96,3 +98,32 @@ def tag(benchmark, group: str, impl: str, threads: int | None, **info) -> None:
     """Name the group and record what ``report.py`` needs to compare rows."""
     benchmark.group = group
     benchmark.extra_info.update(case=group, impl=impl, threads=threads, **info)
+
+
+def machine(libraries=("numpy", "numba")) -> str:
+    """CPU model, cores, load and the versions of Python, ``libraries`` and planarik (with its
+    SIMD path): the line a report starts with, so that its numbers can be put in context."""
+    model = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        model = platform.processor() or model
+    versions = [f"python {platform.python_version()}"]
+    for name in (*libraries, "planarik"):
+        try:
+            versions.append(f"{name} {__import__(name).__version__}")
+        except ImportError:
+            versions.append(f"{name} missing")
+    try:
+        import planarik
+
+        versions.append(f"SIMD path {planarik.simd_path()} (of {', '.join(planarik.simd_paths())})")
+    except ImportError:
+        pass
+    load = ""
+    if hasattr(os, "getloadavg"):
+        load = ", load average " + " ".join(f"{v:.2f}" for v in os.getloadavg())
+    return f"{model}, {os.cpu_count()} cores{load}; " + ", ".join(versions)

@@ -25,8 +25,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import platform
 import sys
 import time
 from pathlib import Path
@@ -37,7 +35,7 @@ HERE = Path(__file__).resolve().parent
 if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
-from cases import annulus_points, arm, plan_case  # noqa: E402
+from cases import annulus_points, arm, machine, plan_case  # noqa: E402
 
 import planarik  # noqa: E402
 from planarik import Objective, paths  # noqa: E402
@@ -389,7 +387,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     quick = args.quick
     goals: list[tuple[str, bool | None, str]] = []
-    print(_machine())
+    print("machine: " + machine(("numpy", "scipy", "roboticstoolbox")))
 
     # (a) quality
     print("\n(a) quality: manipulability of planarik's pose / SLSQP's best (0.1% = within)")
@@ -571,26 +569,6 @@ def main(argv=None) -> int:
         mark = "n/a " if passed is None else "PASS" if passed else "MISS"
         print(f"  {mark}  {name}: {detail or 'not measured'}")
     return 0
-
-
-def _machine():
-    model = "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    load = " ".join(f"{v:.2f}" for v in os.getloadavg()) if hasattr(os, "getloadavg") else "?"
-    versions = [f"python {platform.python_version()}", f"numpy {np.__version__}"]
-    for name in ("scipy", "roboticstoolbox"):
-        try:
-            versions.append(f"{name} {__import__(name).__version__}")
-        except ImportError:
-            versions.append(f"{name} missing")
-    versions.append(f"planarik {planarik.__version__} ({planarik.simd_path()})")
-    return f"machine: {model}, {os.cpu_count()} cores, load average {load}; " + ", ".join(versions)
 
 
 if __name__ == "__main__":

@@ -15,13 +15,17 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:
+    sys.path.insert(0, str(HERE))
+
+from cases import machine  # noqa: E402
+
 REFERENCES = ("numba", "numpy", "python")
 PYTEST = "-q -p no:cacheprovider --benchmark-enable --benchmark-disable-gc".split()
 
@@ -50,34 +54,6 @@ def load(path: Path) -> dict:
         info = dict(bench["extra_info"], time=bench["stats"]["min"])
         rows[info["case"], info["impl"], info["threads"]] = info
     return rows
-
-
-def machine() -> str:
-    """CPU model, cores and library versions."""
-    model = "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        model = platform.processor() or model
-    versions = [f"python {platform.python_version()}"]
-    for name in ("numpy", "numba", "planarik"):
-        try:
-            versions.append(f"{name} {__import__(name).__version__}")
-        except ImportError:
-            versions.append(f"{name} missing")
-    try:
-        import planarik
-
-        versions.append(f"SIMD path {planarik.simd_path()} (of {', '.join(planarik.simd_paths())})")
-    except ImportError:
-        pass
-    load = ""
-    if hasattr(os, "getloadavg"):
-        load = ", load average " + " ".join(f"{v:.2f}" for v in os.getloadavg())
-    return f"{model}, {os.cpu_count()} cores{load}; " + ", ".join(versions)
 
 
 def ratio(rows: dict, row: dict, impl: str, threads) -> float | None:

@@ -267,9 +267,13 @@ impl Model {
         }
     }
 
-    /// The reach test of a finite user-unit target: `r_n - tol <= |t| <= R_n + tol`, with the
-    /// band of [`Model::band`] around both boundaries.
+    /// The reach test of a user-unit target: `r_n - tol <= |t| <= R_n + tol`, with the band of
+    /// [`Model::band`] around both boundaries. A non-finite target has no reach to speak of: it
+    /// is an input error, which a caller checks on its own (`Either`, so nothing is expected).
     pub fn reach(&self, t: [f64; 2]) -> Reach {
+        if !(t[0].is_finite() && t[1].is_finite()) {
+            return Reach::Either;
+        }
         let d = self.distance(t);
         let (outer, inner) = (self.outer + self.tol, self.inner - self.tol);
         let near_outer = (d - outer).abs() <= self.band;
@@ -365,6 +369,31 @@ pub fn lengths_ok(lengths: &[f64]) -> bool {
     lengths.len() >= 2
         && lengths.iter().all(|v| v.is_finite() && *v > 0.0)
         && lengths.iter().sum::<f64>().is_finite()
+}
+
+/// What a constructor `made`, checked to accept exactly the `good` input: `None` for a refusal
+/// (of bad input), which ends the fuzz input.
+pub fn made_exactly_when<T, E: std::fmt::Display>(
+    made: Result<T, E>,
+    good: bool,
+    what: &str,
+) -> Option<T> {
+    match made {
+        Ok(value) => {
+            assert!(good, "{what} accepted bad input");
+            Some(value)
+        }
+        Err(e) => {
+            assert!(!good, "{what} refused good input: {e}");
+            None
+        }
+    }
+}
+
+/// The chain of `lengths`, which `Chain::new` must refuse exactly when they are bad.
+pub fn chain_of(lengths: &[f64]) -> Option<planarik::Chain> {
+    let what = format!("Chain::new with lengths {lengths:?}");
+    made_exactly_when(planarik::Chain::new(lengths), lengths_ok(lengths), &what)
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -603,6 +632,34 @@ pub fn target(r: &mut Reader, model: &Model, near: Option<[f64; 2]>) -> [f64; 2]
 /// A non-finite value.
 pub fn non_finite(r: &mut Reader) -> f64 {
     r.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN])
+}
+
+/// One input in 16 gets a non-finite value at one entry of `first` (on an even byte, if it
+/// has entries) or else of `second`.
+pub fn spoil_one_in_16(r: &mut Reader, first: &mut [f64], second: &mut [f64]) {
+    if r.byte().is_multiple_of(16) {
+        let bad = non_finite(r);
+        if r.byte().is_multiple_of(2) && !first.is_empty() {
+            let at = r.below(first.len());
+            first[at] = bad;
+        } else if !second.is_empty() {
+            let at = r.below(second.len());
+            second[at] = bad;
+        }
+    }
+}
+
+/// Whether a call must fail, and whether it may: on bad input (a non-finite value) always;
+/// under `Raise` when a target is (or may be, in the band) outside the workspace.
+pub fn failure_expected(
+    bad_input: bool,
+    policy: planarik::Unreachable,
+    reach: &[Reach],
+) -> (bool, bool) {
+    let raise = policy == planarik::Unreachable::Raise;
+    let must = bad_input || (raise && reach.contains(&Reach::Outside));
+    let may = must || (raise && reach.contains(&Reach::Either));
+    (must, may)
 }
 
 // ----------------------------------------------------------------------------------------------

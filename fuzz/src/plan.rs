@@ -24,8 +24,8 @@
 //! - bitwise identical on every SIMD path and thread count.
 
 use crate::{
-    arm, check_angles, check_end_effector, configs, first_difference, ldexp, lengths_ok,
-    non_finite, same_bits, seed, target, Model, Reach, Reader,
+    arm, check_angles, check_end_effector, configs, first_difference, ldexp, non_finite, same_bits,
+    seed, target, Model, Reach, Reader,
 };
 use planarik::{
     forward_kinematics_into, joint_points, manipulability_into, plan_batch_into, solve_batch_into,
@@ -43,15 +43,8 @@ type Planned = Result<(Vec<f64>, Vec<f64>, Vec<u8>), String>;
 pub fn run(data: &[u8]) {
     let mut r = Reader::new(data);
     let spec = arm(&mut r, 10_000);
-    let chain = match Chain::new(&spec.lengths) {
-        Ok(chain) => chain,
-        Err(e) => {
-            assert!(
-                !lengths_ok(&spec.lengths),
-                "Chain::new refused good lengths: {e}"
-            );
-            return;
-        }
+    let Some(chain) = crate::chain_of(&spec.lengths) else {
+        return;
     };
     let model = Model::new(&spec.lengths);
     let n = model.n;
@@ -92,16 +85,7 @@ pub fn run(data: &[u8]) {
         };
         paths.extend(path(&mut r, &model, start, points));
     }
-    if r.byte().is_multiple_of(16) {
-        let bad = non_finite(&mut r);
-        if r.byte().is_multiple_of(2) && !paths.is_empty() {
-            let at = r.below(paths.len());
-            paths[at] = bad;
-        } else if !q0.is_empty() {
-            let at = r.below(q0.len());
-            q0[at] = bad;
-        }
-    }
+    crate::spoil_one_in_16(&mut r, &mut paths, &mut q0);
     let q0_shape = if shared_q0 { vec![n] } else { vec![batch, n] };
     let paths_shape = if shared_path {
         vec![points, 2]
@@ -124,30 +108,13 @@ pub fn run(data: &[u8]) {
     };
 
     let bad_input = !q0.iter().chain(&paths).all(|v| v.is_finite());
-    let reach: Vec<Reach> = (0..rows)
-        .map(|row| {
-            let t = target_of(row);
-            if t[0].is_finite() && t[1].is_finite() {
-                model.reach(t)
-            } else {
-                Reach::Either
-            }
-        })
-        .collect();
+    let reach: Vec<Reach> = (0..rows).map(|row| model.reach(target_of(row))).collect();
     // Unreachable points under `Raise` are looked for in every stored path, shared or not.
-    let stored_reach: Vec<Reach> = (0..paths.len() / 2)
-        .map(|j| {
-            let t = [paths[2 * j], paths[2 * j + 1]];
-            if t[0].is_finite() && t[1].is_finite() {
-                model.reach(t)
-            } else {
-                Reach::Either
-            }
-        })
+    let stored_reach: Vec<Reach> = paths
+        .chunks_exact(2)
+        .map(|t| model.reach([t[0], t[1]]))
         .collect();
-    let raise = policy == Unreachable::Raise;
-    let must_fail = bad_input || (raise && stored_reach.contains(&Reach::Outside));
-    let may_fail = must_fail || (raise && stored_reach.contains(&Reach::Either));
+    let (must_fail, may_fail) = crate::failure_expected(bad_input, policy, &stored_reach);
 
     let (q0_ref, paths_ref) = (
         ArrayRef::new(&q0, &q0_shape),

@@ -16,11 +16,11 @@
 //! - bitwise identical on every SIMD path, at 1 and 2 threads and with the defaults.
 
 use crate::{
-    arm, check_end_effector, configs, first_difference, lengths_ok, non_finite, same_bits, seed,
-    target, Model, Reach, Reader,
+    arm, check_end_effector, configs, first_difference, non_finite, same_bits, seed, target, Model,
+    Reach, Reader,
 };
 use planarik::{
-    solve_batch_into, solve_one, ArrayRef, Chain, Limits, Objective, Redundancy, Unreachable, Wrt,
+    solve_batch_into, solve_one, ArrayRef, Limits, Objective, Redundancy, Unreachable, Wrt,
 };
 use std::f64::consts::{PI, TAU};
 
@@ -30,11 +30,7 @@ type Outcome = Result<(Vec<f64>, Vec<u8>), String>;
 pub fn run(data: &[u8]) {
     let mut r = Reader::new(data);
     let spec = arm(&mut r, 24);
-    let Ok(chain) = Chain::new(&spec.lengths) else {
-        assert!(
-            !lengths_ok(&spec.lengths),
-            "Chain::new refused good lengths"
-        );
+    let Some(chain) = crate::chain_of(&spec.lengths) else {
         return;
     };
     let model = Model::new(&spec.lengths);
@@ -73,16 +69,11 @@ pub fn run(data: &[u8]) {
             && rest
                 .as_ref()
                 .is_none_or(|v| v.len() == n && v.iter().all(|x| x.is_finite()));
-        match Objective::new(n, measure, margin, rest, rest_weight) {
-            Ok(o) => {
-                assert!(good, "Objective::new accepted a bad field");
-                Some(o)
-            }
-            Err(e) => {
-                assert!(!good, "Objective::new refused good fields: {e}");
-                return;
-            }
-        }
+        let made = Objective::new(n, measure, margin, rest, rest_weight);
+        let Some(objective) = crate::made_exactly_when(made, good, "Objective::new") else {
+            return;
+        };
+        Some(objective)
     };
 
     // The limits, possibly bad.
@@ -128,16 +119,11 @@ pub fn run(data: &[u8]) {
                 && lo <= hi
                 && !(lo.is_finite() && hi.is_finite() && hi - lo > TAU)
         });
-        match Limits::new(n, &bounds) {
-            Ok(l) => {
-                assert!(good, "Limits::new accepted bad bounds {bounds:?}");
-                Some(l)
-            }
-            Err(e) => {
-                assert!(!good, "Limits::new refused good bounds {bounds:?}: {e}");
-                return;
-            }
-        }
+        let what = format!("Limits::new with bounds {bounds:?}");
+        let Some(limits) = crate::made_exactly_when(Limits::new(n, &bounds), good, &what) else {
+            return;
+        };
+        Some(limits)
     };
     let how = Redundancy {
         objective: objective.as_ref(),
@@ -155,16 +141,7 @@ pub fn run(data: &[u8]) {
     let mut targets: Vec<f64> = (0..rows)
         .flat_map(|_| target(&mut r, &model, Some(end)))
         .collect();
-    if r.byte().is_multiple_of(16) {
-        let bad = non_finite(&mut r);
-        if r.byte().is_multiple_of(2) {
-            let at = r.below(targets.len());
-            targets[at] = bad;
-        } else {
-            let at = r.below(seeds.len());
-            seeds[at] = bad;
-        }
-    }
+    crate::spoil_one_in_16(&mut r, &mut targets, &mut seeds);
     let seeds_shape = if shared { vec![n] } else { vec![rows, n] };
     let targets_shape = [rows, 2];
     let (s, t) = (
@@ -180,19 +157,9 @@ pub fn run(data: &[u8]) {
         }
     };
     let bad_input = !seeds.iter().chain(&targets).all(|v| v.is_finite());
-    let reach: Vec<Reach> = (0..rows)
-        .map(|i| {
-            let t = target_of(i);
-            if t[0].is_finite() && t[1].is_finite() {
-                model.reach(t)
-            } else {
-                Reach::Either
-            }
-        })
-        .collect();
+    let reach: Vec<Reach> = (0..rows).map(|i| model.reach(target_of(i))).collect();
     let raise = policy == Unreachable::Raise;
-    let must_fail = bad_input || (raise && reach.contains(&Reach::Outside));
-    let may_fail = must_fail || (raise && reach.contains(&Reach::Either));
+    let (must_fail, may_fail) = crate::failure_expected(bad_input, policy, &reach);
 
     let solve = |how: &Redundancy<'_>, config: crate::Config| -> Outcome {
         let (mut q, mut status) = (vec![0.0; rows * n], vec![9u8; rows]);

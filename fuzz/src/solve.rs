@@ -19,8 +19,8 @@
 //!   with the defaults.
 
 use crate::{
-    arm, check_angles, check_end_effector, configs, first_difference, lengths_ok, non_finite, seed,
-    target, Model, Reach, Reader, EPS,
+    arm, check_angles, check_end_effector, configs, first_difference, seed, target, Model, Reach,
+    Reader, EPS,
 };
 use planarik::{solve_batch_into, solve_one, ArrayRef, Chain, Redundancy, Status, Unreachable};
 
@@ -34,22 +34,8 @@ type Outcome = Result<(Vec<f64>, Vec<u8>), String>;
 pub fn run(data: &[u8]) {
     let mut r = Reader::new(data);
     let spec = arm(&mut r, 10_000);
-    let chain = match Chain::new(&spec.lengths) {
-        Ok(chain) => {
-            assert!(
-                lengths_ok(&spec.lengths),
-                "Chain::new accepted bad lengths {:?}",
-                spec.lengths
-            );
-            chain
-        }
-        Err(e) => {
-            assert!(
-                !lengths_ok(&spec.lengths),
-                "Chain::new refused good lengths: {e}"
-            );
-            return;
-        }
+    let Some(chain) = crate::chain_of(&spec.lengths) else {
+        return;
     };
     let model = Model::new(&spec.lengths);
     let n = model.n;
@@ -84,17 +70,7 @@ pub fn run(data: &[u8]) {
         .flat_map(|i| targets_palette[i % palette_targets])
         .collect();
 
-    // One input in 16 has a non-finite seed or target entry.
-    if r.byte().is_multiple_of(16) {
-        let bad = non_finite(&mut r);
-        if r.byte().is_multiple_of(2) && !targets.is_empty() {
-            let at = r.below(targets.len());
-            targets[at] = bad;
-        } else if !seeds.is_empty() {
-            let at = r.below(seeds.len());
-            seeds[at] = bad;
-        }
-    }
+    crate::spoil_one_in_16(&mut r, &mut targets, &mut seeds);
 
     let seeds_shape = if shared { vec![n] } else { vec![rows, n] };
     let targets_shape = vec![rows, 2];
@@ -116,18 +92,8 @@ pub fn run(data: &[u8]) {
 
     // The independent expectations.
     let bad_input = !seeds.iter().chain(&targets).all(|v| v.is_finite());
-    let reach: Vec<Reach> = (0..rows)
-        .map(|i| {
-            let t = target_of(i);
-            if t[0].is_finite() && t[1].is_finite() {
-                model.reach(t)
-            } else {
-                Reach::Either
-            }
-        })
-        .collect();
-    let must_fail = bad_input || (policy == Unreachable::Raise && reach.contains(&Reach::Outside));
-    let may_fail = must_fail || (policy == Unreachable::Raise && reach.contains(&Reach::Either));
+    let reach: Vec<Reach> = (0..rows).map(|i| model.reach(target_of(i))).collect();
+    let (must_fail, may_fail) = crate::failure_expected(bad_input, policy, &reach);
 
     // Every way of running it, compared with the first.
     let (s, t) = (

@@ -390,6 +390,29 @@ pub fn made_exactly_when<T, E: std::fmt::Display>(
     }
 }
 
+/// The arm of an input, checked as `Chain::new` takes it, its independent model and its
+/// lengths as shown in a failure's message; `None` for bad lengths (refused, as they must be).
+pub fn arm_under_test(r: &mut Reader, max_n: usize) -> Option<(planarik::Chain, Model, String)> {
+    let lengths = arm(r, max_n);
+    let chain = chain_of(&lengths)?;
+    Some((chain, Model::new(&lengths), show(&lengths)))
+}
+
+/// Whether a row's plain status (0 solved, 1 clamped, 2 unreachable) fits the reach test:
+/// 0 inside, the policy's status outside, either in the band.
+pub fn status_fits(status: u8, reach: Reach, policy: planarik::Unreachable) -> bool {
+    let outside = match policy {
+        planarik::Unreachable::Raise => 0, // an unreachable row is an error: never checked
+        planarik::Unreachable::Nan => 2,
+        planarik::Unreachable::Clamp => 1,
+    };
+    match reach {
+        Reach::Inside => status == 0,
+        Reach::Outside => status == outside,
+        Reach::Either => status == 0 || status == outside,
+    }
+}
+
 /// The chain of `lengths`, which `Chain::new` must refuse exactly when they are bad.
 pub fn chain_of(lengths: &[f64]) -> Option<planarik::Chain> {
     let what = format!("Chain::new with lengths {lengths:?}");
@@ -399,16 +422,6 @@ pub fn chain_of(lengths: &[f64]) -> Option<planarik::Chain> {
 // ----------------------------------------------------------------------------------------------
 // Generators
 // ----------------------------------------------------------------------------------------------
-
-/// Link lengths from the input, and whether they were drawn from the specified domain
-/// (each in `1e-300..1e300`, ratios up to `1e8`) or are wild (any double, bad ones included).
-#[derive(Debug, Clone)]
-pub struct ArmSpec {
-    /// The lengths, user units.
-    pub lengths: Vec<f64>,
-    /// Drawn outside the specified domain.
-    pub wild: bool,
-}
 
 /// The number of links: mostly 2..16, sometimes up to 300, sometimes up to 10,000, never more
 /// than `max_n`.
@@ -426,8 +439,9 @@ pub fn links(r: &mut Reader, max_n: usize) -> usize {
 }
 
 /// An arm: `n` links whose lengths lie within `[M 1e-8, M]` for a largest length `M` between
-/// `1e-292` and `1e300`, in one of several patterns; one in 16 is wild.
-pub fn arm(r: &mut Reader, max_n: usize) -> ArmSpec {
+/// `1e-292` and `1e300`, in one of several patterns; one in 16 is wild (bad lengths, which must
+/// be refused, any ratio, subnormal to `DBL_MAX`). User units.
+pub fn arm(r: &mut Reader, max_n: usize) -> Vec<f64> {
     let n = links(r, max_n);
     let style = r.byte();
     if style % 16 == 15 {
@@ -458,10 +472,7 @@ pub fn arm(r: &mut Reader, max_n: usize) -> ArmSpec {
                 _ => 1.0,
             })
             .collect();
-        return ArmSpec {
-            lengths,
-            wild: true,
-        };
+        return lengths;
     }
     // The largest length: usually near 1, else anywhere in 1e-292..1e300.
     let top = if r.byte() < 128 {
@@ -515,10 +526,7 @@ pub fn arm(r: &mut Reader, max_n: usize) -> ArmSpec {
             (0..n).for_each(|j| lengths.push(top * paper[j % 5] / 4.0));
         }
     }
-    ArmSpec {
-        lengths,
-        wild: false,
-    }
+    lengths
 }
 
 /// Special angles: zeros, multiples of pi, the edge of the kernel's fast `sin_cos` (1e5), huge

@@ -24,7 +24,7 @@
 //! - bitwise identical on every SIMD path and thread count.
 
 use crate::{
-    arm, check_angles, check_end_effector, configs, first_difference, ldexp, non_finite, same_bits,
+    check_angles, check_end_effector, configs, first_difference, ldexp, non_finite, same_bits,
     seed, target, Model, Reach, Reader,
 };
 use planarik::{
@@ -42,11 +42,9 @@ type Planned = Result<(Vec<f64>, Vec<f64>, Vec<u8>), String>;
 /// Runs one fuzz input.
 pub fn run(data: &[u8]) {
     let mut r = Reader::new(data);
-    let spec = arm(&mut r, 10_000);
-    let Some(chain) = crate::chain_of(&spec.lengths) else {
+    let Some((chain, model, _)) = crate::arm_under_test(&mut r, 10_000) else {
         return;
     };
-    let model = Model::new(&spec.lengths);
     let n = model.n;
 
     // B paths of M points; q0 and the paths each shared or one per path.
@@ -331,18 +329,8 @@ fn check_point(
     reach: Reach,
     policy: Unreachable,
 ) {
-    let outside = match policy {
-        Unreachable::Raise => 0,
-        Unreachable::Nan => 2,
-        Unreachable::Clamp => 1,
-    };
-    let ok = match reach {
-        Reach::Inside => status == 0,
-        Reach::Outside => status == outside,
-        Reach::Either => status == 0 || status == outside,
-    };
     assert!(
-        ok,
+        crate::status_fits(status, reach, policy),
         "{what}: status {status}, the reach test says {reach:?} (|t| = {:e}, annulus [{:e}, \
          {:e}] scaled); target {t:?}",
         model.distance(t),

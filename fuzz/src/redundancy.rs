@@ -16,7 +16,7 @@
 //! - bitwise identical on every SIMD path, at 1 and 2 threads and with the defaults.
 
 use crate::{
-    arm, check_end_effector, configs, first_difference, non_finite, same_bits, seed, target, Model,
+    check_end_effector, configs, first_difference, non_finite, same_bits, seed, target, Model,
     Reach, Reader,
 };
 use planarik::{
@@ -29,11 +29,9 @@ type Outcome = Result<(Vec<f64>, Vec<u8>), String>;
 /// Runs one fuzz input.
 pub fn run(data: &[u8]) {
     let mut r = Reader::new(data);
-    let spec = arm(&mut r, 24);
-    let Some(chain) = crate::chain_of(&spec.lengths) else {
+    let Some((chain, model, lengths)) = crate::arm_under_test(&mut r, 24) else {
         return;
     };
-    let model = Model::new(&spec.lengths);
     let n = model.n;
 
     // The objective, possibly with a bad field.
@@ -209,7 +207,7 @@ pub fn run(data: &[u8]) {
         let what = format!(
             "row {i} ({policy:?}, lengths {}, seed {}, target {t:?}, objective {:?}, limits \
              {:?}, starts {})",
-            crate::show(&spec.lengths),
+            lengths,
             crate::show(seed_of(i)),
             objective,
             limits,
@@ -293,17 +291,12 @@ fn check_row(
     reach: Reach,
     policy: Unreachable,
 ) {
-    let outside = match policy {
-        Unreachable::Raise => 0,
-        Unreachable::Nan => 2,
-        Unreachable::Clamp => 1,
-    };
-    let three = limits.is_some() && status == 3;
-    let ok = match reach {
-        Reach::Inside => status == 0 || three,
-        Reach::Outside => status == outside || (three && outside == 1),
-        Reach::Either => status == 0 || status == outside || three,
-    };
+    // Status 3 (no pose within the limits) only with limits, and for a target outside the
+    // workspace only where it would be clamped.
+    let three = limits.is_some()
+        && status == 3
+        && (reach != Reach::Outside || policy == Unreachable::Clamp);
+    let ok = crate::status_fits(status, reach, policy) || three;
     assert!(
         ok,
         "{what}: status {status}, the reach test says {reach:?}; target {t:?}"

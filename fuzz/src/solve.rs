@@ -19,7 +19,7 @@
 //!   with the defaults.
 
 use crate::{
-    arm, check_angles, check_end_effector, configs, first_difference, seed, target, Model, Reach,
+    check_angles, check_end_effector, configs, first_difference, seed, target, Model, Reach,
     Reader, EPS,
 };
 use planarik::{solve_batch_into, solve_one, ArrayRef, Chain, Redundancy, Status, Unreachable};
@@ -33,11 +33,9 @@ type Outcome = Result<(Vec<f64>, Vec<u8>), String>;
 /// Runs one fuzz input.
 pub fn run(data: &[u8]) {
     let mut r = Reader::new(data);
-    let spec = arm(&mut r, 10_000);
-    let Some(chain) = crate::chain_of(&spec.lengths) else {
+    let Some((chain, model, lengths)) = crate::arm_under_test(&mut r, 10_000) else {
         return;
     };
-    let model = Model::new(&spec.lengths);
     let n = model.n;
 
     // Rows: mostly a few (every lane remainder), sometimes enough for several blocks so that
@@ -144,7 +142,7 @@ pub fn run(data: &[u8]) {
         let (seed_row, t) = (seed_of(i), target_of(i));
         let what = format!(
             "row {i} of {rows} ({policy:?}, n {n}, lengths {}, seed {}, target {t:?})",
-            crate::show(&spec.lengths),
+            lengths,
             crate::show(seed_row)
         );
         if let (Some(q), Some(status)) = (&q, &status) {
@@ -206,18 +204,8 @@ fn check_row(
     reach: Reach,
     policy: Unreachable,
 ) {
-    let outside = match policy {
-        Unreachable::Raise => Status::Solved as u8, // unreachable rows never get here
-        Unreachable::Nan => Status::Unreachable as u8,
-        Unreachable::Clamp => Status::Clamped as u8,
-    };
-    let allowed: &[u8] = match reach {
-        Reach::Inside => &[0],
-        Reach::Outside => &[outside],
-        Reach::Either => &[0, outside],
-    };
     assert!(
-        allowed.contains(&status),
+        crate::status_fits(status, reach, policy),
         "{what}: status {status}, the reach test says {reach:?} (|t| = {:e}, annulus [{:e}, \
          {:e}] scaled, tolerance {:e}, band {:e}); target {t:?}",
         model.distance(t),

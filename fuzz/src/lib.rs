@@ -398,6 +398,28 @@ pub fn arm_under_test(r: &mut Reader, max_n: usize) -> Option<(planarik::Chain, 
     Some((chain, Model::new(&lengths), show(&lengths)))
 }
 
+/// Checks that a row's plain status (0 solved, 1 clamped, 2 unreachable) fits the reach test
+/// of its target `t`: 0 inside, the policy's status outside, either in the band.
+pub fn check_status(
+    what: &str,
+    model: &Model,
+    t: [f64; 2],
+    status: u8,
+    reach: Reach,
+    policy: planarik::Unreachable,
+) {
+    assert!(
+        status_fits(status, reach, policy),
+        "{what}: status {status}, the reach test says {reach:?} (|t| = {:e}, annulus [{:e}, \
+         {:e}] scaled, tolerance {:e}, band {:e}); target {t:?}",
+        model.distance(t),
+        model.inner,
+        model.outer,
+        model.tol,
+        model.band
+    );
+}
+
 /// Whether a row's plain status (0 solved, 1 clamped, 2 unreachable) fits the reach test:
 /// 0 inside, the policy's status outside, either in the band.
 pub fn status_fits(status: u8, reach: Reach, policy: planarik::Unreachable) -> bool {

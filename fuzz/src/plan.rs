@@ -329,14 +329,7 @@ fn check_point(
     reach: Reach,
     policy: Unreachable,
 ) {
-    assert!(
-        crate::status_fits(status, reach, policy),
-        "{what}: status {status}, the reach test says {reach:?} (|t| = {:e}, annulus [{:e}, \
-         {:e}] scaled); target {t:?}",
-        model.distance(t),
-        model.inner,
-        model.outer
-    );
+    crate::check_status(what, model, t, status, reach, policy);
     if status == 2 {
         assert!(
             q.iter().all(|v| v.is_nan()) && m.is_nan(),

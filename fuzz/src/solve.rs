@@ -204,16 +204,7 @@ fn check_row(
     reach: Reach,
     policy: Unreachable,
 ) {
-    assert!(
-        crate::status_fits(status, reach, policy),
-        "{what}: status {status}, the reach test says {reach:?} (|t| = {:e}, annulus [{:e}, \
-         {:e}] scaled, tolerance {:e}, band {:e}); target {t:?}",
-        model.distance(t),
-        model.inner,
-        model.outer,
-        model.tol,
-        model.band
-    );
+    crate::check_status(what, model, t, status, reach, policy);
     if status == Status::Unreachable as u8 {
         assert!(
             q.iter().all(|v| v.is_nan()),

@@ -4,12 +4,12 @@
 //! so results need no copy).
 
 use crate::chain::{Chain, Vec2};
-pub use crate::engine::Single;
 use crate::engine::{
     self, Independent, PoseOutput, Poses, Previous, ResolvedPaths, ResolvedRows, Run,
 };
 use crate::error::{format_index, Error, Result};
 use crate::kernel::goal;
+pub use crate::kernel::Single;
 use crate::kernel::Status;
 use crate::kernel::Wrt;
 use crate::lanes::{F, P};
@@ -37,6 +37,19 @@ pub fn solve_one(
     policy: Unreachable,
     how: &Redundancy<'_>,
 ) -> Result<Single> {
+    solve_one_until(chain, seed, target, policy, how, &|| false)
+}
+
+/// [`solve_one`], asking `interrupted` between the optimiser's iterations and starts; once it
+/// says yes, the call fails with [`Error::Interrupted`].
+pub fn solve_one_until(
+    chain: &Chain,
+    seed: ArrayRef<'_>,
+    target: ArrayRef<'_>,
+    policy: Unreachable,
+    how: &Redundancy<'_>,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<Single> {
     let n = chain.n();
     single_inputs(n, seed, target)?;
     let user_target = Vec2::new(target.data[0], target.data[1]);
@@ -46,9 +59,17 @@ pub fn solve_one(
     let internal = engine::internal(chain, user_target);
     let clamp = policy == Unreachable::Clamp;
     if !how.active() {
-        return Ok(engine::single(chain, seed.data, internal, clamp));
+        return Ok(crate::kernel::single(chain, seed.data, internal, clamp));
     }
-    let resolved = crate::optimize::resolve(chain, how, seed.data, internal, clamp);
+    let stopped = std::cell::Cell::new(false);
+    let stop = || {
+        stopped.set(stopped.get() || interrupted());
+        stopped.get()
+    };
+    let resolved = crate::optimize::resolve(chain, how, seed.data, internal, clamp, &stop);
+    if stopped.get() {
+        return Err(Error::Interrupted);
+    }
     let mut single = Single {
         link_angles: resolved.q,
         joint_points: vec![f64::NAN; 2 * (n + 1)],

@@ -1,6 +1,6 @@
-//! The engine: every entry point drives the kernel through it. One target is the kernel one row
-//! wide ([`single`]); every batch is one of three jobs over blocks of rows, each driving the
-//! kernel `W` rows at a time at the SIMD width [`dispatch`] picks.
+//! The engine: every batch entry point drives the kernel through it. Every batch is one of three
+//! jobs over blocks of rows, each driving the kernel `W` rows at a time at the SIMD width
+//! [`dispatch`] picks (one target alone is `kernel::single`).
 //!
 //! - [`Independent`] rows: a target and a seed each (`solve_batch`, `plan_batch` "initial").
 //!   Rows that share a seed (one seed for all, or the points of one path) have its joint points
@@ -17,7 +17,7 @@ use crate::kernel::{joint_points, manipulability, sweep, Status, Wrt};
 use crate::lanes::{F, P};
 use crate::layout::Broadcast;
 use crate::optimize::{resolve, Redundancy, Resolved};
-use crate::parallel::{block_rows, for_each_block, Rows, SplitRows};
+use crate::parallel::{block_rows, for_each_block, Rows, SplitRows, Stop};
 
 /// How a call runs: its threads, its SIMD path and how the caller asks it to stop.
 #[derive(Clone, Copy)]
@@ -49,63 +49,26 @@ impl std::fmt::Debug for Run<'_> {
     }
 }
 
-/// The solution of one target.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Single {
-    /// Link angles `(n,)`, radians; NaN if unreachable.
-    pub link_angles: Vec<f64>,
-    /// Joint points `(n + 1, 2)` flat, base first; NaN if unreachable.
-    pub joint_points: Vec<f64>,
-    /// The status.
-    pub status: Status,
-}
-
-/// One target (internal units) from the link angles `seed`: the kernel one row wide, the same
-/// operations as a row of a batch on any path, without the batch machinery.
-pub(crate) fn single(chain: &Chain, seed: &[f64], target: crate::Vec2, clamp: bool) -> Single {
-    let n = chain.n();
-    let mut old = vec![P::<1>::zero(); n + 1];
-    joint_points(chain, |i| F([seed[i]]), |k, p| old[k] = p);
-    let target = P::new(F([target.x]), F([target.y]));
-    let mut q = vec![f64::NAN; n];
-    let mut points = vec![f64::NAN; 2 * (n + 1)];
-    let scale = chain.scale();
-    let (end, [status]) = sweep(chain, &old, target, clamp, |k, p, angle| {
-        q[k] = angle.0[0];
-        points[2 * k] = p.x.0[0] * scale;
-        points[2 * k + 1] = p.y.0[0] * scale;
-    });
-    points[2 * n] = end.x.0[0] * scale;
-    points[2 * n + 1] = end.y.0[0] * scale;
-    if status == Status::Unreachable {
-        q.fill(f64::NAN);
-        points.fill(f64::NAN);
-    }
-    Single {
-        link_angles: q,
-        joint_points: points,
-        status,
-    }
-}
-
 /// A job's work on one block, generic over the lane width.
 pub(crate) trait Job<O>: Sync {
-    /// Rows `first..` of the batch into `out`, `W` at a time.
-    fn block<const W: usize>(&self, first: usize, out: O);
+    /// Rows `first..` of the batch into `out`, `W` at a time; a job whose rows are long asks
+    /// `stop` within the block.
+    fn block<const W: usize>(&self, first: usize, out: O, stop: &Stop<'_>);
 }
 
 /// One block of a job, handed to [`dispatch`].
-struct Block<'j, J, O> {
+struct Block<'j, 's, J, O> {
     job: &'j J,
     first: usize,
     out: O,
+    stop: &'j Stop<'s>,
 }
 
-impl<J: Job<O>, O> Lanes for Block<'_, J, O> {
+impl<J: Job<O>, O> Lanes for Block<'_, '_, J, O> {
     type Output = ();
     #[inline(always)]
     fn run<const W: usize>(self) {
-        self.job.block::<W>(self.first, self.out);
+        self.job.block::<W>(self.first, self.out, self.stop);
     }
 }
 
@@ -125,8 +88,16 @@ pub(crate) fn run<O: SplitRows, J: Job<O>>(
         run.interrupted,
         out,
         block_rows(cost),
-        |first, out| {
-            dispatch(path, Block { job, first, out });
+        |first, out, stop| {
+            dispatch(
+                path,
+                Block {
+                    job,
+                    first,
+                    out,
+                    stop,
+                },
+            );
         },
     )
 }
@@ -250,7 +221,7 @@ impl Independent<'_> {
 
 impl Job<RowsOut<'_>> for Independent<'_> {
     #[inline(always)]
-    fn block<const W: usize>(&self, first: usize, (q, status, mut m): RowsOut<'_>) {
+    fn block<const W: usize>(&self, first: usize, (q, status, mut m): RowsOut<'_>, _: &Stop<'_>) {
         let (chain, n) = (self.chain, self.chain.n());
         let rows = status.data.len();
         let mut old = vec![P::<W>::zero(); n + 1];
@@ -309,7 +280,7 @@ pub(crate) struct Previous<'a> {
 
 impl Job<PathsOut<'_>> for Previous<'_> {
     #[inline(always)]
-    fn block<const W: usize>(&self, first: usize, (q, m, status): PathsOut<'_>) {
+    fn block<const W: usize>(&self, first: usize, (q, m, status): PathsOut<'_>, _: &Stop<'_>) {
         let (chain, n, points) = (self.chain, self.chain.n(), self.points);
         let paths = status.data.len() / points.max(1);
         let mut old = vec![P::<W>::zero(); n + 1];
@@ -367,7 +338,7 @@ pub(crate) struct Poses<'a> {
 
 impl Job<Rows<'_, f64>> for Poses<'_> {
     #[inline(always)]
-    fn block<const W: usize>(&self, first: usize, out: Rows<'_, f64>) {
+    fn block<const W: usize>(&self, first: usize, out: Rows<'_, f64>, _: &Stop<'_>) {
         let (chain, n) = (self.chain, self.chain.n());
         let width = out.width;
         let rows = out.data.len() / width;
@@ -444,16 +415,25 @@ pub(crate) struct ResolvedRows<'a> {
 }
 
 impl Job<RowsOut<'_>> for ResolvedRows<'_> {
-    fn block<const W: usize>(&self, first: usize, (q, status, mut m): RowsOut<'_>) {
+    fn block<const W: usize>(
+        &self,
+        first: usize,
+        (q, status, mut m): RowsOut<'_>,
+        stop: &Stop<'_>,
+    ) {
         let rows = &self.rows;
+        let stop = || stop.requested();
         let (chain, n) = (rows.chain, rows.chain.n());
         for r in 0..status.data.len() {
+            if stop() {
+                return; // the job fails as interrupted: nothing written is kept
+            }
             let row = first + r;
             let (b, point) = (row / rows.points, row % rows.points);
             let xy = &rows.paths.row(b)[2 * point..2 * point + 2];
             let target = internal(chain, crate::Vec2::new(xy[0], xy[1]));
             let seed = rows.seeds.row(rows.seeds.key(b));
-            let resolved = resolve(chain, &self.how, seed, target, rows.clamp);
+            let resolved = resolve(chain, &self.how, seed, target, rows.clamp, &stop);
             let m = m.as_mut().map(|m| &mut m.data[r]);
             put_resolved(
                 chain,
@@ -474,19 +454,23 @@ pub(crate) struct ResolvedPaths<'a> {
 }
 
 impl Job<PathsOut<'_>> for ResolvedPaths<'_> {
-    fn block<const W: usize>(&self, first: usize, (q, m, status): PathsOut<'_>) {
+    fn block<const W: usize>(&self, first: usize, (q, m, status): PathsOut<'_>, stop: &Stop<'_>) {
         let job = &self.paths;
+        let stop = || stop.requested();
         let (chain, n, points) = (job.chain, job.chain.n(), job.points);
         for p in 0..status.data.len() / points.max(1) {
             let b = first + p;
             let mut seed = job.q0.row(b).to_vec();
             let path = job.paths.row(b);
             for point in 0..points {
+                if stop() {
+                    return;
+                }
                 let target = internal(
                     chain,
                     crate::Vec2::new(path[2 * point], path[2 * point + 1]),
                 );
-                let resolved = resolve(chain, &self.how, &seed, target, job.clamp);
+                let resolved = resolve(chain, &self.how, &seed, target, job.clamp, &stop);
                 let row = p * points + point;
                 let out = &mut q.data[row * n..(row + 1) * n];
                 put_resolved(

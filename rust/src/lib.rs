@@ -29,7 +29,8 @@ mod python;
 
 pub use api::{
     forward_kinematics_into, joint_points, manipulability_into, plan_batch_into, plan_shape,
-    pose_count, solve_batch_into, solve_one, solve_rows, PlanOut, Redundancy, Single,
+    pose_count, solve_batch_into, solve_one, solve_one_until, solve_rows, PlanOut, Redundancy,
+    Single,
 };
 pub use chain::{Chain, Vec2};
 pub use dispatch::SimdPath;
@@ -37,6 +38,6 @@ pub use engine::Run;
 pub use error::{Error, Result};
 pub use kernel::{Status, Wrt, REACH_TOLERANCE};
 pub use layout::{check_lengths_shape, ArrayRef};
-pub use limits::Limits;
+pub use limits::{Limits, LIMIT_TOLERANCE};
 pub use objective::Objective;
 pub use policy::{threads, Seeding, Unreachable, MAX_THREADS};

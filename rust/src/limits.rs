@@ -4,6 +4,13 @@
 use crate::error::{Error, Result};
 use std::f64::consts::{PI, TAU};
 
+/// How far past a bound a joint may be and still count as within it, radians: a hundred times
+/// the rounding of an angle by the sweep that maps every candidate back onto the target (about
+/// `1e-12` near a reach circle, `1e-15` elsewhere), so that a pose put on a bound is not judged
+/// outside it by the last bits. The optimiser aims `1e-12` inside; the status, `within` and the
+/// Python checks all use this one number.
+pub const LIMIT_TOLERANCE: f64 = 1e-10;
+
 /// Validated joint limits of an arm of `n` links, radians.
 ///
 /// Two finite bounds are an arc of the circle, from `lower` counter-clockwise to `upper`: joint
@@ -105,20 +112,6 @@ impl Limits {
         }
     }
 
-    /// How far joint `k` at `theta` (within its bounds) may turn down and up before it meets
-    /// one, radians (infinite on a free side).
-    pub(crate) fn room(&self, k: usize, theta: f64) -> (f64, f64) {
-        let (lower, upper) = self.bounds[k];
-        match (lower.is_finite(), upper.is_finite()) {
-            (true, true) if upper - lower < TAU => {
-                let past = (theta - lower).rem_euclid(TAU).min(upper - lower);
-                (past, upper - lower - past)
-            }
-            (true, true) => (f64::INFINITY, f64::INFINITY),
-            _ => (wrap(theta) - lower, upper - wrap(theta)),
-        }
-    }
-
     /// The signed offset of `theta` from the middle of joint `k`'s arc over half its span, for
     /// joints with two finite bounds less than `2 pi` apart (0 in the middle, +-1 at a bound).
     pub(crate) fn centred(&self, k: usize, theta: f64) -> Option<(f64, f64)> {
@@ -128,9 +121,24 @@ impl Limits {
             .then(|| (wrap(theta - (lower + half)) / half, half))
     }
 
-    /// Whether joint `k` (0-based) at `theta` is within its limits.
+    /// Whether joint `k` (0-based) at `theta` is within its limits, to [`LIMIT_TOLERANCE`].
     pub fn within(&self, k: usize, theta: f64) -> bool {
-        self.violation(k, theta) == 0.0
+        self.violation(k, theta) <= LIMIT_TOLERANCE
+    }
+
+    /// Joint `k`'s allowed angles as an arc of the circle, `(start, width)`: from `start`
+    /// counter-clockwise by `width < 2 pi`; `None` for a free joint. One finite bound is the arc
+    /// to `+-pi` (what the angle wrapped to `(-pi, pi]` can meet); its width is negative when
+    /// no angle can (a lower bound above `pi`).
+    pub(crate) fn arc(&self, k: usize) -> Option<(f64, f64)> {
+        let (lower, upper) = self.bounds[k];
+        let (start, width) = match (lower.is_finite(), upper.is_finite()) {
+            (true, true) => (lower, upper - lower),
+            (true, false) => (lower, PI - lower),
+            (false, true) => (-PI, upper + PI),
+            (false, false) => return None,
+        };
+        (width < TAU).then_some((start, width))
     }
 }
 

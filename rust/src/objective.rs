@@ -1,10 +1,11 @@
 //! What a pose is chosen for among the exact solutions of a target: log manipulability, a
-//! smooth distance to the joint limits, closeness to a rest pose; and the joint-limit violation
-//! that feasibility minimises. Values and gradients with respect to the link angles, O(n).
+//! smooth distance to the joint limits, closeness to a rest pose. Values and gradients with
+//! respect to the joint angles, O(n); the manipulability and its gradient come from the kernel.
 
-use crate::chain::Chain;
+use crate::chain::{Chain, Vec2};
 use crate::error::{Error, Result};
-use crate::kernel::Wrt;
+use crate::kernel::{log_manipulability, Wrt};
+use crate::lanes::{F, P};
 use crate::limits::{wrap, Limits};
 
 /// The objective to maximise over the self-motion of a target.
@@ -65,173 +66,92 @@ impl Objective {
     }
 }
 
-/// Joint angles of link angles: `theta_1 = q_1`, `theta_k = q_k - q_(k-1)`.
-pub(crate) fn joint_angles(q: &[f64], theta: &mut [f64]) {
-    for k in 0..q.len() {
-        theta[k] = if k == 0 { q[0] } else { q[k] - q[k - 1] };
-    }
-}
-
-/// Joint angle `k` of link angles `q`.
-#[inline]
-pub(crate) fn joint_angle(q: &[f64], k: usize) -> f64 {
-    if k == 0 {
-        q[0]
-    } else {
-        q[k] - q[k - 1]
-    }
-}
-
-/// Adds `d`, a derivative by `theta_k`, into the link-angle gradient `g`: `theta_k` grows with
-/// `q_k` and shrinks with `q_(k-1)`.
-#[inline]
-fn add_joint_derivative(g: &mut [f64], k: usize, d: f64) {
-    g[k] += d;
-    if k > 0 {
-        g[k - 1] -= d;
-    }
-}
-
-/// The value of what the optimiser maximises, and its gradient in `g` (link angles).
+/// The value of what the optimiser maximises at a pose, and its gradient by the joint angles.
 pub(crate) trait Goal {
-    /// `f(q)`, writing `df/dq` into `g`.
-    fn value_and_gradient(&self, q: &[f64], g: &mut [f64]) -> f64;
+    /// `f` at the pose with joint angles `theta` (unwrapped) and joint points `points`
+    /// (internal units), writing `df/dtheta` into `g`; `lanes` (`n`) is scratch.
+    fn evaluate(&self, theta: &[f64], points: &[P<1>], lanes: &mut [F<1>], g: &mut [f64]) -> f64;
 
-    /// Whether `q` is good enough to stop at once.
-    fn done(&self, _q: &[f64]) -> bool {
-        false
-    }
+    /// A number no pose of the target scores above: once reached, no start can do better.
+    fn bound(&self) -> f64;
 }
 
-/// An [`Objective`] on an arm with its limits.
+/// An [`Objective`] on an arm with its limits, for one target.
 pub(crate) struct Scored<'a> {
     pub chain: &'a Chain,
     pub limits: Option<&'a Limits>,
     pub objective: &'a Objective,
+    /// The target (internal units), for the bound.
+    pub target: Vec2,
 }
 
 impl Goal for Scored<'_> {
-    fn value_and_gradient(&self, q: &[f64], g: &mut [f64]) -> f64 {
+    fn evaluate(&self, theta: &[f64], points: &[P<1>], lanes: &mut [F<1>], g: &mut [f64]) -> f64 {
         g.fill(0.0);
+        let n = theta.len();
         let mut value = 0.0;
         if let Some(wrt) = self.objective.measure {
-            value += log_manipulability(self.chain, q, wrt, g);
+            let log = log_manipulability(points, wrt, lanes).0[0];
+            if !log.is_finite() {
+                return f64::NEG_INFINITY; // singular: no gradient to follow from here
+            }
+            value += log;
+            // By the link angles; joint angle k turns links k.. : suffix sums.
+            let mut behind = 0.0;
+            for k in (0..n).rev() {
+                behind += lanes[k].0[0];
+                g[k] = behind;
+            }
         }
         if let (Some(limits), true) = (self.limits, self.objective.limit_margin > 0.0) {
             let weight = self.objective.limit_margin;
-            for k in 0..q.len() {
+            for k in 0..n {
                 // One-sided, free or fixed joints have no centre to keep away from the bounds.
-                if let Some((off, half)) = limits.centred(k, joint_angle(q, k)) {
+                if let Some((off, half)) = limits.centred(k, theta[k]) {
                     value -= weight * off * off;
-                    add_joint_derivative(g, k, -weight * 2.0 * off / half);
+                    g[k] -= weight * 2.0 * off / half;
                 }
             }
         }
         if let (Some(rest), true) = (&self.objective.rest, self.objective.rest_weight > 0.0) {
             let weight = self.objective.rest_weight;
-            for k in 0..q.len() {
-                let off = wrap(joint_angle(q, k) - joint_angle(rest, k));
+            for k in 0..n {
+                let rest_k = if k == 0 {
+                    rest[0]
+                } else {
+                    rest[k] - rest[k - 1]
+                };
+                let off = wrap(theta[k] - rest_k);
                 value -= weight * off * off;
-                add_joint_derivative(g, k, -weight * 2.0 * off);
+                g[k] -= weight * 2.0 * off;
             }
         }
         value
     }
-}
 
-/// Closeness to a pose `theta_near` (joint angles): `-|theta - theta_near|^2`, wrapped; what is
-/// maximised under limits when no objective is given.
-pub(crate) struct Nearest<'a> {
-    pub near: &'a [f64],
-}
-
-impl Goal for Nearest<'_> {
-    fn value_and_gradient(&self, q: &[f64], g: &mut [f64]) -> f64 {
-        g.fill(0.0);
-        let mut value = 0.0;
-        for k in 0..q.len() {
-            let off = wrap(joint_angle(q, k) - self.near[k]);
-            value -= off * off;
-            add_joint_derivative(g, k, -2.0 * off);
-        }
-        value
-    }
-}
-
-/// `sum_k violation_k^2` of the joint angles of `q` against `limits` with the bounds moved
-/// `margin` inward (at most a quarter of each span), gradient into `g`.
-pub(crate) fn violation_inside(limits: &Limits, margin: f64, q: &[f64], g: &mut [f64]) -> f64 {
-    g.fill(0.0);
-    let mut total = 0.0;
-    for k in 0..q.len() {
-        let excess = limits.excess(k, joint_angle(q, k), margin);
-        if excess != 0.0 {
-            total += excess * excess;
-            add_joint_derivative(g, k, 2.0 * excess);
-        }
-    }
-    total
-}
-
-/// `sum_k |violation_k|`: whether and by how much the limits are broken (not squared, so a
-/// violation of 1e-170 rad does not underflow to "within").
-pub(crate) fn violation_of(limits: &Limits, q: &[f64]) -> f64 {
-    (0..q.len())
-        .map(|k| limits.violation(k, joint_angle(q, k)))
-        .sum()
-}
-
-/// `log m(q)` (internal units) and its gradient added into `g`.
-///
-/// With `u_k` the Jacobian's columns turned by 90 degrees (`l_k e_k` for link angles, `p_n -
-/// p_(k-1)` for joint angles) and `G = sum u_k u_k^T`, `m^2 = det G`, and `d log m / dq_j =
-/// (G^-1 U_j) . (l_j e_j^perp)` where `U_j` sums the columns that move with `q_j`.
-fn log_manipulability(chain: &Chain, q: &[f64], wrt: Wrt, g: &mut [f64]) -> f64 {
-    let lengths = chain.lengths();
-    let link = |k: usize| {
-        let (s, c) = q[k].sin_cos();
-        (lengths[k] * c, lengths[k] * s)
-    };
-    let end = (0..q.len()).fold((0.0, 0.0), |e, k| {
-        let l = link(k);
-        (e.0 + l.0, e.1 + l.1)
-    });
-    // Columns u_k: link vectors, or the end effector seen from joint k - 1.
-    let (mut xx, mut yy, mut xy) = (0.0, 0.0, 0.0);
-    let mut behind = (0.0, 0.0); // joint k - 1
-    for k in 0..q.len() {
-        let l = link(k);
-        let u = match wrt {
-            Wrt::Link => l,
-            Wrt::Joint => (end.0 - behind.0, end.1 - behind.1),
-        };
-        behind = (behind.0 + l.0, behind.1 + l.1);
-        xx += u.0 * u.0;
-        yy += u.1 * u.1;
-        xy += u.0 * u.1;
-    }
-    let det = xx * yy - xy * xy;
-    if det.is_nan() || det <= 0.0 {
-        return f64::NEG_INFINITY; // singular: no gradient to follow from here
-    }
-    let (ixx, iyy, ixy) = (yy / det, xx / det, -xy / det); // G^-1
-    let (mut prefix, mut behind) = ((0.0, 0.0), (0.0, 0.0));
-    for (k, slot) in g.iter_mut().enumerate().take(q.len()) {
-        let l = link(k);
-        let moving = match wrt {
-            Wrt::Link => l,
-            Wrt::Joint => {
-                let u = (end.0 - behind.0, end.1 - behind.1);
-                prefix = (prefix.0 + u.0, prefix.1 + u.1);
-                prefix
+    /// The margin and rest terms are at most 0. With link angles `m <= sum(l^2) / 2` (from
+    /// `4 m^2 = (sum l^2)^2 - |sum l_k^2 e^(2 i q_k)|^2`, reached where the sum vanishes); with
+    /// joint angles `m <= trace(G) / 2` (the geometric mean of `G`'s two eigenvalues is at most
+    /// their mean), and column `k`, `t - p_k`, is at most `min(|t| + R_k, R_n - R_k)` long.
+    fn bound(&self) -> f64 {
+        let reach = self.chain.reach();
+        match self.objective.measure {
+            None => 0.0,
+            Some(Wrt::Link) => {
+                let sum: f64 = self.chain.lengths().iter().map(|l| l * l).sum();
+                (0.5 * sum).ln()
             }
-        };
-        behind = (behind.0 + l.0, behind.1 + l.1);
-        let solved = (
-            ixx * moving.0 + ixy * moving.1,
-            ixy * moving.0 + iyy * moving.1,
-        );
-        *slot += solved.0 * -l.1 + solved.1 * l.0;
+            Some(Wrt::Joint) => {
+                let t = self.target.norm();
+                let trace: f64 = (0..self.chain.n())
+                    .map(|k| {
+                        let behind = self.chain.outer(k);
+                        let longest = (t + behind).min(reach - behind);
+                        longest * longest
+                    })
+                    .sum();
+                (0.5 * trace).ln()
+            }
+        }
     }
-    0.5 * det.ln()
 }

@@ -8,9 +8,66 @@
 
 use crate::error::{Error, Result};
 use rayon::{ThreadPool, ThreadPoolBuilder};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
+
+/// Whether a job has been asked to stop, for the long rows (the optimiser) to check between
+/// iterations. On a worker it reads the flag the waiting caller sets; on the calling thread
+/// itself it asks the caller's `interrupted()` directly, at most every [`POLL`].
+pub(crate) struct Stop<'a> {
+    flag: &'a AtomicBool,
+    ask: Option<&'a (dyn Fn() -> bool + Sync)>,
+    calls: Cell<u32>,
+    asked: Cell<Option<Instant>>,
+}
+
+impl<'a> Stop<'a> {
+    /// Never asks: reads `flag` alone.
+    pub fn flag(flag: &'a AtomicBool) -> Self {
+        Self {
+            flag,
+            ask: None,
+            calls: Cell::new(0),
+            asked: Cell::new(None),
+        }
+    }
+
+    /// Asks `interrupted()` now and then (only on the thread that may call it), and raises
+    /// `flag` once it says yes.
+    pub fn asking(flag: &'a AtomicBool, interrupted: &'a (dyn Fn() -> bool + Sync)) -> Self {
+        Self {
+            ask: Some(interrupted),
+            ..Self::flag(flag)
+        }
+    }
+
+    /// Whether to stop now. Cheap: a relaxed load, and a clock read every 64 calls.
+    pub fn requested(&self) -> bool {
+        if self.flag.load(Ordering::Relaxed) {
+            return true;
+        }
+        let Some(ask) = self.ask else {
+            return false;
+        };
+        let calls = self.calls.get().wrapping_add(1);
+        self.calls.set(calls);
+        if !calls.is_multiple_of(64) {
+            return false;
+        }
+        let now = Instant::now();
+        if self.asked.get().is_some_and(|at| now - at < POLL) {
+            return false;
+        }
+        self.asked.set(Some(now));
+        if ask() {
+            self.flag.store(true, Ordering::Relaxed);
+            return true;
+        }
+        false
+    }
+}
 
 /// Output rows of a row-major buffer: `data.len() / width` rows of `width` entries.
 #[derive(Debug)]
@@ -95,9 +152,11 @@ const POLL: Duration = Duration::from_millis(20);
 /// Runs `kernel(first_row, block)` over blocks of at most `grain` rows of `out`.
 ///
 /// `threads = None` uses the default pool (`RAYON_NUM_THREADS`, else all cores), `Some(k)` a
-/// pool of `min(k, cores)` threads. A job of one block runs on the calling thread. Otherwise the
-/// calling thread waits, asking `interrupted()` every 20 ms; once it says yes, no further block
-/// starts and the call fails with [`Error::Interrupted`] (what was written is to be discarded).
+/// pool of `min(k, cores)` threads. A job of one block, or on one thread, runs on the calling
+/// thread, asking `interrupted()` between blocks and, through its [`Stop`], within them.
+/// Otherwise the calling thread waits, asking `interrupted()` every 20 ms. Once it says yes, no
+/// further block starts, the running ones see their `Stop` raised, and the call fails with
+/// [`Error::Interrupted`] (what was written is to be discarded).
 pub(crate) fn for_each_block<O, F>(
     threads: Option<usize>,
     interrupted: &(dyn Fn() -> bool + Sync),
@@ -107,25 +166,34 @@ pub(crate) fn for_each_block<O, F>(
 ) -> Result<()>
 where
     O: SplitRows,
-    F: Fn(usize, O) + Sync,
+    F: Fn(usize, O, &Stop<'_>) + Sync,
 {
     let grain = grain.max(1);
+    let stop = AtomicBool::new(false);
+    let stopped = |stop: &AtomicBool| {
+        if stop.load(Ordering::Relaxed) {
+            Err(Error::Interrupted)
+        } else {
+            Ok(())
+        }
+    };
     if out.rows() <= grain {
-        kernel(0, out);
-        return Ok(());
+        kernel(0, out, &Stop::asking(&stop, interrupted));
+        return stopped(&stop);
     }
     let blocks = split_into_blocks(out, grain);
     if threads == Some(1) {
+        let asking = Stop::asking(&stop, interrupted);
         for (first, block) in blocks {
             if interrupted() {
                 return Err(Error::Interrupted);
             }
-            kernel(first, block);
+            kernel(first, block, &asking);
+            stopped(&stop)?;
         }
         return Ok(());
     }
     let pool = pool(threads)?;
-    let stop = AtomicBool::new(false);
     let remaining = AtomicUsize::new(blocks.len());
     let finished = (Mutex::new(()), Condvar::new());
     pool.in_place_scope(|scope| {
@@ -135,7 +203,7 @@ where
                 // A guard, so a panicking kernel still counts its block as done.
                 let _done = Done(remaining, finished);
                 if !stop.load(Ordering::Relaxed) {
-                    kernel(first, block);
+                    kernel(first, block, &Stop::flag(stop));
                 }
             });
         }

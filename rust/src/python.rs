@@ -279,11 +279,35 @@ impl Arm {
         let (seed, target) = (borrow("seed", &seed)?, borrow("target", &target)?);
         let objective = objective_of(self.chain.n(), objective)?;
         let how = self.redundancy(objective.as_ref(), starts_of(starts)?);
-        // Microseconds of work: releasing the GIL would cost more than it frees.
+        // Microseconds of work: releasing the GIL would cost more than it frees. A long
+        // optimised row asks for signals (Ctrl-C) now and then, at most every 20 ms.
+        let raised: std::cell::RefCell<Option<PyErr>> = std::cell::RefCell::new(None);
+        let last = std::cell::Cell::new(std::time::Instant::now());
+        let interrupted = || {
+            let now = std::time::Instant::now();
+            if now - last.get() < std::time::Duration::from_millis(20) {
+                return false;
+            }
+            last.set(now);
+            match py.check_signals() {
+                Ok(()) => false,
+                Err(error) => {
+                    *raised.borrow_mut() = Some(error);
+                    true
+                }
+            }
+        };
         let single = catch_unwind(AssertUnwindSafe(|| {
-            api::solve_one(&self.chain, seed, target, policy, &how)
+            api::solve_one_until(&self.chain, seed, target, policy, &how, &interrupted)
         }))
-        .map_err(|_| panicked())??;
+        .map_err(|_| panicked())?;
+        let single = match single {
+            Err(Error::Interrupted) => {
+                let raised = raised.borrow_mut().take();
+                return Err(raised.unwrap_or_else(|| Error::Interrupted.into()));
+            }
+            other => other?,
+        };
         let n = self.chain.n();
         Ok((
             to_numpy(py, &[n], single.link_angles)?,

@@ -1,5 +1,7 @@
-//! The one kernel: the geometric sweep, forward kinematics and manipulability, each written once
-//! for `W` rows advanced together (`W = 1` for a single target, the SIMD width for batches).
+//! The one kernel: the geometric sweep, forward kinematics, the Jacobian, manipulability and its
+//! gradient, each written once for `W` rows advanced together (`W = 1` for a single target and
+//! for the optimiser, the SIMD width for batches). The sweep and forward kinematics are here;
+//! the measures of a pose are in [`measure`], one target solved alone in [`single`].
 //!
 //! The sweep walks back from the end effector, putting each joint on the line toward its old
 //! position at its link's length and inside its reach annulus, and closes the first two links
@@ -12,6 +14,13 @@ use crate::chain::Chain;
 use crate::fastmath::{atan2, sin_cos};
 use crate::geometry::{beyond, nearer_intersection, unit_or, x_axis};
 use crate::lanes::{F, M, P};
+
+mod measure;
+mod single;
+
+pub(crate) use measure::{log_manipulability, manipulability};
+pub(crate) use single::single;
+pub use single::Single;
 
 /// A target this close to the workspace (relative to the reach `R_n`) counts as on its boundary:
 /// it is moved onto the boundary and solved, so that an end effector read off a stretched pose
@@ -253,43 +262,4 @@ pub(crate) fn joint_points<const W: usize>(
         p = p + P::new(F::splat(l) * c, F::splat(l) * s);
         put(i + 1, p);
     }
-}
-
-/// Yoshikawa's manipulability `sqrt(det(J J^T))` of the poses with joint points `points`
-/// (`n + 1`, base first), in internal units, from the points alone (no trigonometry).
-///
-/// With link angles the Jacobian's columns are the link vectors turned by 90 degrees, and the
-/// rotation leaves `det(J J^T)` unchanged; with joint angles they are `p_n - p_k`. Gram-Schmidt
-/// on the two rows, `m = |u| |v - (u.v / u.u) u|` with `u` the longer row: the textbook
-/// `sqrt(|u|^2 |v|^2 - (u.v)^2)` cancels near singular poses (about 1e-6 absolute, even NaN),
-/// while the residual formed entry by entry keeps about 1e-14.
-#[inline(always)]
-pub(crate) fn manipulability<const W: usize>(points: &[P<W>], wrt: Wrt) -> F<W> {
-    let n = points.len() - 1;
-    let end = points[n];
-    let column = |k: usize| match wrt {
-        Wrt::Link => points[k + 1] - points[k],
-        Wrt::Joint => end - points[k],
-    };
-    let zero = F::splat(0.0);
-    let (mut xx, mut yy, mut xy) = (zero, zero, zero);
-    for k in 0..n {
-        let c = column(k);
-        xx = xx + c.x * c.x;
-        yy = yy + c.y * c.y;
-        xy = xy + c.x * c.y;
-    }
-    let swap = xx.lt(yy);
-    let long = swap.select(yy, xx);
-    let ratio = xy / long;
-    let mut residual = zero;
-    for k in 0..n {
-        let c = column(k);
-        let (u, v) = (swap.select(c.y, c.x), swap.select(c.x, c.y));
-        let r = v - ratio * u;
-        residual = residual + r * r;
-    }
-    // sqrt(long) sqrt(residual): their product is a length to the fourth, which overflows or
-    // underflows for arms whose reach is beyond 1e77 or below 1e-77.
-    long.eq(zero).select(zero, long.sqrt() * residual.sqrt())
 }

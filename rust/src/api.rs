@@ -66,18 +66,20 @@ pub fn solve_one_until(
         stopped.set(stopped.get() || interrupted());
         stopped.get()
     };
-    let resolved = crate::optimize::resolve(chain, how, seed.data, internal, clamp, &stop);
+    let mut work = crate::optimize::Workspace::new(n);
+    let mut q = vec![0.0; n];
+    let status = crate::optimize::resolve(
+        chain, how, seed.data, seed.data, internal, clamp, &stop, &mut work, &mut q,
+    );
     if stopped.get() {
         return Err(Error::Interrupted);
     }
     let mut single = Single {
-        link_angles: resolved.q,
+        link_angles: q,
         joint_points: vec![f64::NAN; 2 * (n + 1)],
-        status: resolved.status,
+        status,
     };
-    if single.status == Status::Unreachable {
-        single.link_angles.fill(f64::NAN);
-    } else {
+    if single.status != Status::Unreachable {
         let points = joint_points(chain, &single.link_angles);
         for (pair, p) in single.joint_points.chunks_exact_mut(2).zip(points) {
             pair.copy_from_slice(&[p.x * chain.scale(), p.y * chain.scale()]);

@@ -16,7 +16,7 @@ use crate::error::Result;
 use crate::kernel::{joint_points, manipulability, sweep, Status, Wrt};
 use crate::lanes::{F, P};
 use crate::layout::Broadcast;
-use crate::optimize::{resolve, Redundancy, Resolved};
+use crate::optimize::{resolve, Redundancy, Workspace};
 use crate::parallel::{block_rows, for_each_block, Rows, SplitRows, Stop};
 
 /// How a call runs: its threads, its SIMD path and how the caller asks it to stop.
@@ -376,36 +376,13 @@ pub(crate) fn to_area<const W: usize>(chain: &Chain, m: F<W>) -> F<W> {
     m * chain.scale() * chain.scale()
 }
 
-/// The manipulability (link angles, user units) of one pose `q`.
-fn measure_one(chain: &Chain, q: &[f64]) -> f64 {
-    let mut points = vec![P::<1>::zero(); chain.n() + 1];
-    joint_points(chain, |i| F([q[i]]), |k, p| points[k] = p);
-    to_area(chain, manipulability(&points, Wrt::Link)).0[0]
-}
-
-/// Writes one resolved row: its angles (NaN if unreachable), status and, for plans, its
-/// manipulability.
-fn put_resolved(
-    chain: &Chain,
-    resolved: &Resolved,
-    q: &mut [f64],
-    status: &mut u8,
-    m: Option<&mut f64>,
-) {
-    *status = resolved.status as u8;
-    let unreachable = resolved.status == Status::Unreachable;
-    if unreachable {
-        q.fill(f64::NAN);
+/// Writes one resolved row's manipulability (NaN if unreachable), user units.
+fn put_measure(chain: &Chain, work: &mut Workspace, q: &[f64], code: Status, m: &mut f64) {
+    *m = if code == Status::Unreachable {
+        f64::NAN
     } else {
-        q.copy_from_slice(&resolved.q);
-    }
-    if let Some(m) = m {
-        *m = if unreachable {
-            f64::NAN
-        } else {
-            measure_one(chain, &resolved.q)
-        };
-    }
+        to_area(chain, F([work.manipulability(chain, q)])).0[0]
+    };
 }
 
 /// [`Independent`] rows with their poses chosen by an objective and limits, one row at a time.
@@ -424,6 +401,7 @@ impl Job<RowsOut<'_>> for ResolvedRows<'_> {
         let rows = &self.rows;
         let stop = || stop.requested();
         let (chain, n) = (rows.chain, rows.chain.n());
+        let mut work = Workspace::new(n);
         for r in 0..status.data.len() {
             if stop() {
                 return; // the job fails as interrupted: nothing written is kept
@@ -433,15 +411,15 @@ impl Job<RowsOut<'_>> for ResolvedRows<'_> {
             let xy = &rows.paths.row(b)[2 * point..2 * point + 2];
             let target = internal(chain, crate::Vec2::new(xy[0], xy[1]));
             let seed = rows.seeds.row(rows.seeds.key(b));
-            let resolved = resolve(chain, &self.how, seed, target, rows.clamp, &stop);
-            let m = m.as_mut().map(|m| &mut m.data[r]);
-            put_resolved(
-                chain,
-                &resolved,
-                &mut q.data[r * n..(r + 1) * n],
-                &mut status.data[r],
-                m,
+            let out = &mut q.data[r * n..(r + 1) * n];
+            let how = &self.how;
+            let code = resolve(
+                chain, how, seed, seed, target, rows.clamp, &stop, &mut work, out,
             );
+            status.data[r] = code as u8;
+            if let Some(m) = m.as_mut() {
+                put_measure(chain, &mut work, out, code, &mut m.data[r]);
+            }
         }
     }
 }
@@ -458,9 +436,11 @@ impl Job<PathsOut<'_>> for ResolvedPaths<'_> {
         let job = &self.paths;
         let stop = || stop.requested();
         let (chain, n, points) = (job.chain, job.chain.n(), job.points);
+        let mut work = Workspace::new(n);
+        let mut seed = vec![0.0; n];
         for p in 0..status.data.len() / points.max(1) {
             let b = first + p;
-            let mut seed = job.q0.row(b).to_vec();
+            seed.copy_from_slice(job.q0.row(b));
             let path = job.paths.row(b);
             for point in 0..points {
                 if stop() {
@@ -470,18 +450,17 @@ impl Job<PathsOut<'_>> for ResolvedPaths<'_> {
                     chain,
                     crate::Vec2::new(path[2 * point], path[2 * point + 1]),
                 );
-                let resolved = resolve(chain, &self.how, &seed, target, job.clamp, &stop);
                 let row = p * points + point;
                 let out = &mut q.data[row * n..(row + 1) * n];
-                put_resolved(
-                    chain,
-                    &resolved,
-                    out,
-                    &mut status.data[row],
-                    Some(&mut m.data[row]),
+                let how = &self.how;
+                let anchor = job.q0.row(b);
+                let code = resolve(
+                    chain, how, &seed, anchor, target, job.clamp, &stop, &mut work, out,
                 );
-                if resolved.status != Status::Unreachable {
-                    seed = resolved.q; // warm start: track the optimum along the path
+                status.data[row] = code as u8;
+                put_measure(chain, &mut work, out, code, &mut m.data[row]);
+                if code != Status::Unreachable {
+                    seed.copy_from_slice(out); // warm start: track the optimum along the path
                 }
             }
         }

@@ -85,6 +85,23 @@ pub(crate) struct Scored<'a> {
     pub target: Vec2,
 }
 
+impl Objective {
+    /// Whether this is the link measure alone on an arm `limited` or not (the other terms
+    /// weigh nothing): its maximisers are then known in closed form (`optimize::maximisers`).
+    pub(crate) fn link_measure_only(&self, limited: bool) -> bool {
+        self.measure == Some(Wrt::Link)
+            && (self.limit_margin == 0.0 || !limited)
+            && (self.rest.is_none() || self.rest_weight == 0.0)
+    }
+}
+
+impl Scored<'_> {
+    /// [`Objective::link_measure_only`] on this arm.
+    pub fn link_measure_only(&self) -> bool {
+        self.objective.link_measure_only(self.limits.is_some())
+    }
+}
+
 impl Goal for Scored<'_> {
     fn evaluate(&self, theta: &[f64], points: &[P<1>], lanes: &mut [F<1>], g: &mut [f64]) -> f64 {
         g.fill(0.0);

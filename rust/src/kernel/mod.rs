@@ -19,8 +19,8 @@ mod measure;
 mod single;
 
 pub(crate) use measure::{log_manipulability, manipulability};
-pub(crate) use single::single;
 pub use single::Single;
+pub(crate) use single::{single, single_into};
 
 /// A target this close to the workspace (relative to the reach `R_n`) counts as on its boundary:
 /// it is moved onto the boundary and solved, so that an end effector read off a stretched pose
@@ -263,3 +263,26 @@ pub(crate) fn joint_points<const W: usize>(
         put(i + 1, p);
     }
 }
+
+/// Forward kinematics of one pose, link angles `q`, into `points` (`n + 1`, base first): the
+/// same operations in the same order as [`joint_points`] one row wide, so the same bits, with
+/// the sines and cosines taken [`LINKS_AT_ONCE`] links at a time across the lanes (the one row's
+/// trigonometry is most of the optimiser's cost).
+#[inline]
+pub(crate) fn joint_points_of(chain: &Chain, q: &[f64], points: &mut [P<1>]) {
+    let lengths = chain.lengths();
+    let mut p = P::<1>::zero();
+    points[0] = p;
+    for (chunk, first) in q.chunks(LINKS_AT_ONCE).zip((0..).step_by(LINKS_AT_ONCE)) {
+        let angles = F::<LINKS_AT_ONCE>::from_fn(|i| chunk.get(i).copied().unwrap_or(0.0));
+        let (s, c) = sin_cos(angles);
+        for i in 0..chunk.len() {
+            let l = F::splat(lengths[first + i]);
+            p = p + P::new(l * F([c.0[i]]), l * F([s.0[i]]));
+            points[first + i + 1] = p;
+        }
+    }
+}
+
+/// Links whose sines and cosines [`joint_points_of`] takes together.
+const LINKS_AT_ONCE: usize = 4;

@@ -1,7 +1,7 @@
 //! One target solved alone: the kernel one row wide, the same operations as a row of a batch
 //! on any SIMD path, without the batch machinery.
 
-use super::{joint_points, sweep, Status};
+use super::{joint_points_of, sweep, Status};
 use crate::chain::{Chain, Vec2};
 use crate::lanes::{F, P};
 
@@ -20,18 +20,14 @@ pub struct Single {
 pub(crate) fn single(chain: &Chain, seed: &[f64], target: Vec2, clamp: bool) -> Single {
     let n = chain.n();
     let mut old = vec![P::<1>::zero(); n + 1];
-    joint_points(chain, |i| F([seed[i]]), |k, p| old[k] = p);
-    let target = P::new(F([target.x]), F([target.y]));
+    let mut new = vec![P::<1>::zero(); n + 1];
     let mut q = vec![f64::NAN; n];
-    let mut points = vec![f64::NAN; 2 * (n + 1)];
+    let status = single_into(chain, seed, target, clamp, &mut old, &mut new, &mut q);
     let scale = chain.scale();
-    let (end, [status]) = sweep(chain, &old, target, clamp, |k, p, angle| {
-        q[k] = angle.0[0];
-        points[2 * k] = p.x.0[0] * scale;
-        points[2 * k + 1] = p.y.0[0] * scale;
-    });
-    points[2 * n] = end.x.0[0] * scale;
-    points[2 * n + 1] = end.y.0[0] * scale;
+    let mut points: Vec<f64> = new
+        .iter()
+        .flat_map(|p| [p.x.0[0] * scale, p.y.0[0] * scale])
+        .collect();
     if status == Status::Unreachable {
         q.fill(f64::NAN);
         points.fill(f64::NAN);
@@ -41,4 +37,27 @@ pub(crate) fn single(chain: &Chain, seed: &[f64], target: Vec2, clamp: bool) -> 
         joint_points: points,
         status,
     }
+}
+
+/// [`single`] into buffers the caller owns: the seed's joint points into `old`, the solution's
+/// (internal units, `n + 1`) into `new` and its link angles into `q`; meaningless where the
+/// status is unreachable.
+pub(crate) fn single_into(
+    chain: &Chain,
+    seed: &[f64],
+    target: Vec2,
+    clamp: bool,
+    old: &mut [P<1>],
+    new: &mut [P<1>],
+    q: &mut [f64],
+) -> Status {
+    let n = chain.n();
+    joint_points_of(chain, seed, old);
+    let target = P::new(F([target.x]), F([target.y]));
+    let (end, [status]) = sweep(chain, old, target, clamp, |k, p, angle| {
+        q[k] = angle.0[0];
+        new[k] = p;
+    });
+    new[n] = end;
+    status
 }

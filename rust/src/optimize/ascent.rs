@@ -12,7 +12,7 @@
 //! stationary point, when no step gains more than rounding, when the objective reaches its
 //! bound (no pose does better), when asked to stop, or after [`MAX_ITERATIONS`].
 
-use super::constraints::{column, project};
+use super::constraints::{columns_of, project};
 use super::feasibility::{newton, Steps};
 use super::problem::{Bounds, Problem, Scratch};
 use crate::objective::Goal;
@@ -39,6 +39,8 @@ pub(super) struct Ascent {
     trial: Vec<f64>,
     /// Joints held on a bound.
     pub held: Vec<bool>,
+    /// The end effector's Jacobian columns at the pose.
+    columns: Vec<crate::chain::Vec2>,
     /// Curvature pairs `(s, y)`, `MEMORY` rows of `n`, a ring.
     s: Vec<f64>,
     y: Vec<f64>,
@@ -59,6 +61,7 @@ impl Ascent {
             direction: vec![0.0; n],
             trial: vec![0.0; n],
             held: vec![false; n],
+            columns: vec![crate::chain::Vec2::zeros(); n],
             s: vec![0.0; MEMORY * n],
             y: vec![0.0; MEMORY * n],
             rho: vec![0.0; MEMORY],
@@ -162,11 +165,19 @@ pub(super) fn ascend(
             break;
         }
         // scratch.points are theta's here.
+        columns_of(&scratch.points, &mut work.columns);
         let held = &work.held;
-        let lambda = project(&scratch.points, |k| !held[k], &work.g, &mut work.projected);
+        let lambda = project(&work.columns, |k| !held[k], &work.g, &mut work.projected);
         let stuck = norm(&work.projected) <= STATIONARY * norm(&work.g).max(1.0);
         if stuck {
-            if let_go(scratch, bounds, theta, &work.g, lambda, &mut work.held) {
+            if let_go(
+                &work.columns,
+                bounds,
+                theta,
+                &work.g,
+                lambda,
+                &mut work.held,
+            ) {
                 (work.pairs, has_last) = (0, false);
                 continue;
             }
@@ -178,7 +189,7 @@ pub(super) fn ascend(
         work.two_loop();
         let held = &work.held;
         project(
-            &scratch.points,
+            &work.columns,
             |k| !held[k],
             &work.direction,
             &mut work.g_trial,
@@ -235,7 +246,14 @@ pub(super) fn ascend(
         }
         let Some(v) = accepted else {
             problem.place(theta, scratch);
-            if let_go(scratch, bounds, theta, &work.g, lambda, &mut work.held) {
+            if let_go(
+                &work.columns,
+                bounds,
+                theta,
+                &work.g,
+                lambda,
+                &mut work.held,
+            ) {
                 (work.pairs, has_last) = (0, false);
                 continue;
             }
@@ -286,7 +304,7 @@ fn blocking(
 /// Lets go of the held joint the objective's gradient `g` pulls inward hardest, by its KKT
 /// multiplier `g_k - a_k . lambda` (`lambda` the projection's multiplier); whether there was one.
 fn let_go(
-    scratch: &Scratch,
+    columns: &[crate::chain::Vec2],
     bounds: Option<&Bounds>,
     theta: &[f64],
     g: &[f64],
@@ -298,7 +316,7 @@ fn let_go(
     };
     let mut best: Option<(usize, f64)> = None;
     for k in (0..theta.len()).filter(|&k| held[k]) {
-        let pull = g[k] - column(&scratch.points, k).dot(&lambda);
+        let pull = g[k] - columns[k].dot(&lambda);
         let inward = match bounds.side(k, theta[k]) {
             -1 => pull,
             1 => -pull,

@@ -2,6 +2,7 @@
 //! free joints turn (a `2 x free` Jacobian read off the joint points), the least-norm step that
 //! moves it by a given amount, and the projection of a direction onto the steps that keep it
 //! still. The joints held on a bound take no part. Every solve is 2 x 2, O(n), no allocation.
+//! The columns are read off the joint points once per step ([`columns_of`]).
 
 use super::problem::xy;
 use crate::chain::Vec2;
@@ -12,21 +13,21 @@ use crate::lanes::P;
 /// least-squares solve instead of a division by zero.
 const DAMPING: f64 = 1e-14;
 
-/// How the end effector moves per radian of joint `k` (0-based): the end effector turned about
-/// joint point `k`, `left(p_n - p_k)`.
-#[inline]
-pub(super) fn column(points: &[P<1>], k: usize) -> Vec2 {
-    let arm = xy(points[points.len() - 1]) - xy(points[k]);
-    Vec2::new(-arm.y, arm.x)
+/// How the end effector moves per radian of each joint (0-based), into `columns` (`n`): the
+/// end effector turned about joint point `k`, `left(p_n - p_k)`.
+pub(super) fn columns_of(points: &[P<1>], columns: &mut [Vec2]) {
+    let end = xy(points[points.len() - 1]);
+    for (k, slot) in columns.iter_mut().enumerate() {
+        let arm = end - xy(points[k]);
+        *slot = Vec2::new(-arm.y, arm.x);
+    }
 }
 
 /// `(J_F J_F^T + damping)^-1 rhs` over the joints `free` says take part, `None` when no free
 /// joint moves the end effector.
-fn solve_gram(points: &[P<1>], free: &impl Fn(usize) -> bool, rhs: Vec2) -> Option<Vec2> {
-    let n = points.len() - 1;
+fn solve_gram(columns: &[Vec2], free: &impl Fn(usize) -> bool, rhs: Vec2) -> Option<Vec2> {
     let (mut xx, mut yy, mut xy_) = (0.0, 0.0, 0.0);
-    for k in (0..n).filter(|&k| free(k)) {
-        let a = column(points, k);
+    for (_, a) in columns.iter().enumerate().filter(|&(k, _)| free(k)) {
         xx += a.x * a.x;
         yy += a.y * a.y;
         xy_ += a.x * a.y;
@@ -42,18 +43,18 @@ fn solve_gram(points: &[P<1>], free: &impl Fn(usize) -> bool, rhs: Vec2) -> Opti
 /// order) into `step`: `step_k = a_k . lambda` with `lambda = (J_F J_F^T)^-1 by`; 0 for the
 /// others. Returns `lambda`, `None` (and no step) when no free joint moves the end effector.
 pub(super) fn least_norm(
-    points: &[P<1>],
+    columns: &[Vec2],
     free: impl Fn(usize) -> bool,
     by: Vec2,
     step: &mut [f64],
 ) -> Option<Vec2> {
-    let Some(lambda) = solve_gram(points, &free, by) else {
+    let Some(lambda) = solve_gram(columns, &free, by) else {
         step.fill(0.0);
         return None;
     };
     for (k, slot) in step.iter_mut().enumerate() {
         *slot = if free(k) {
-            column(points, k).dot(&lambda)
+            columns[k].dot(&lambda)
         } else {
             0.0
         };
@@ -66,7 +67,7 @@ pub(super) fn least_norm(
 /// `lambda = (J_F J_F^T)^-1 J_F v_F`, with which `v_k - a_k . lambda` is how much a held joint
 /// `k` is pulled off its bound.
 pub(super) fn project(
-    points: &[P<1>],
+    columns: &[Vec2],
     free: impl Fn(usize) -> bool,
     v: &[f64],
     out: &mut [f64],
@@ -74,12 +75,12 @@ pub(super) fn project(
     let n = v.len();
     let mut moved = Vec2::zeros();
     for k in (0..n).filter(|&k| free(k)) {
-        moved += column(points, k) * v[k];
+        moved += columns[k] * v[k];
     }
-    let lambda = solve_gram(points, &free, moved).unwrap_or_else(Vec2::zeros);
+    let lambda = solve_gram(columns, &free, moved).unwrap_or_else(Vec2::zeros);
     for (k, slot) in out.iter_mut().enumerate() {
         *slot = if free(k) {
-            v[k] - column(points, k).dot(&lambda)
+            v[k] - columns[k].dot(&lambda)
         } else {
             0.0
         };

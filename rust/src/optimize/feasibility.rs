@@ -15,7 +15,7 @@
 //! step decreases it (a pose of least miss within the box: the limits and the target may be
 //! incompatible from here), or after [`NEWTON_STEPS`]. Measured: 2-4 steps on typical targets.
 
-use super::constraints::{column, least_norm};
+use super::constraints::{columns_of, least_norm};
 use super::problem::{Bounds, Problem, Scratch};
 use crate::chain::Vec2;
 
@@ -28,6 +28,9 @@ const CLOSE: f64 = 1e-13;
 
 /// Buffers of the Newton steps.
 pub(super) struct Steps {
+    /// The end effector's Jacobian columns and each joint's side of its bounds at the pose.
+    columns: Vec<Vec2>,
+    sides: Vec<i8>,
     step: Vec<f64>,
     trial: Vec<f64>,
     /// The pose a continuation starts from, and its shrinking box.
@@ -38,6 +41,8 @@ pub(super) struct Steps {
 impl Steps {
     pub fn new(n: usize) -> Self {
         Self {
+            columns: vec![Vec2::zeros(); n],
+            sides: vec![0; n],
             step: vec![0.0; n],
             trial: vec![0.0; n],
             origin: vec![0.0; n],
@@ -70,20 +75,23 @@ pub(super) fn newton(
         }
         // The step of every joint not held says which way each would go; those it pushes past a
         // bound they rest on stay there, the others take the step.
-        let side = |k: usize| bounds.side(k, theta[k]);
-        let points = &scratch.points;
+        columns_of(&scratch.points, &mut steps.columns);
+        for (k, side) in steps.sides.iter_mut().enumerate() {
+            *side = bounds.side(k, theta[k]);
+        }
+        let (columns, sides) = (&steps.columns, &steps.sides);
         let lambda =
-            least_norm(points, |k| !held[k], miss, &mut steps.step).unwrap_or_else(Vec2::zeros);
+            least_norm(columns, |k| !held[k], miss, &mut steps.step).unwrap_or_else(Vec2::zeros);
         let pulled = |k: usize| {
             !held[k]
-                && match side(k) {
+                && match sides[k] {
                     0 => true,
-                    -1 => column(points, k).dot(&lambda) > 0.0,
-                    1 => column(points, k).dot(&lambda) < 0.0,
+                    -1 => columns[k].dot(&lambda) > 0.0,
+                    1 => columns[k].dot(&lambda) < 0.0,
                     _ => false,
                 }
         };
-        if least_norm(points, pulled, miss, &mut steps.step).is_none() {
+        if least_norm(columns, pulled, miss, &mut steps.step).is_none() {
             break;
         }
         let mut alpha = 1.0;
@@ -110,11 +118,16 @@ pub(super) fn newton(
     problem.within(theta)
 }
 
-/// `theta` (on the target) moved into the limits, by [`newton`] from its box; where that
-/// fails, by continuation: the box shrinks from one that holds `theta` to the limits in
-/// [`STAGES`] stages, each a short Newton solve from the last, so the pose tracks a path of
-/// exact poses instead of jumping to a clamped one far from the target. Whether it is within
-/// them; `theta` is exact either way.
+/// `theta` (on the target) moved into the limits. Three tries, cheapest first, each ending in
+/// an exact pose:
+/// 1. [`newton`] from `theta` clamped into its box (the pose nearest the sweep's);
+/// 2. [`newton`] from the middle of every limited joint's range, the free joints as in
+///    `theta` (for tight limits: a pose that can bend every joint either way);
+/// 3. continuation from `theta`: the box shrinks from one that holds `theta` to the limits in
+///    [`STAGES`] stages, each a short Newton solve from the last, so the pose tracks a path of
+///    exact poses instead of jumping to a clamped one far from the target.
+///
+/// Whether the result is within the limits; if no try is, `theta` holds the last.
 pub(super) fn feasible(
     problem: &Problem<'_>,
     scratch: &mut Scratch,
@@ -131,6 +144,16 @@ pub(super) fn feasible(
     }
     bounds.around(limits, theta);
     steps.origin.copy_from_slice(theta);
+    if newton(problem, scratch, steps, bounds, held, theta) {
+        return true;
+    }
+    for (k, angle) in theta.iter_mut().enumerate() {
+        *angle = if bounds.lo[k].is_finite() {
+            0.5 * (bounds.lo[k] + bounds.hi[k])
+        } else {
+            steps.origin[k]
+        };
+    }
     if newton(problem, scratch, steps, bounds, held, theta) {
         return true;
     }

@@ -20,16 +20,19 @@ mod ascent;
 mod constraints;
 mod exact;
 mod feasibility;
+mod maximisers;
 mod problem;
 mod starts;
 
 use crate::chain::{Chain, Vec2};
-use crate::kernel::{single, Status};
+use crate::kernel::{joint_points, manipulability, single_into, Status, Wrt};
+use crate::lanes::{F, P};
 use crate::limits::Limits;
 use crate::objective::{Goal, Objective, Scored};
 use ascent::{ascend, Ascent};
 use feasibility::{feasible, Steps};
-use problem::{joint_angles, link_angles, Bounds, Problem, Scratch};
+use maximisers::Maximisers;
+use problem::{joint_angles, link_angles, xy, Bounds, Problem, Scratch};
 
 /// How a target's pose is chosen: an objective, joint limits, and how many starting poses.
 #[derive(Debug, Clone, Copy)]
@@ -57,32 +60,76 @@ impl Redundancy<'_> {
     }
 }
 
-/// The pose found for one target.
-#[derive(Debug, Clone)]
-pub(crate) struct Resolved {
-    /// Link angles, radians.
-    pub q: Vec<f64>,
-    pub status: Status,
+/// The buffers of one row, allocated once per block of rows and reused for each.
+pub(crate) struct Workspace {
+    /// The plain sweep's seed points and solution.
+    old: Vec<P<1>>,
+    solved: Vec<P<1>>,
+    scratch: Scratch,
+    steps: Steps,
+    ascent: Ascent,
+    bounds: Bounds,
+    /// No joint held (for the feasibility step).
+    none_held: Vec<bool>,
+    /// The gradient of a candidate's score (not read).
+    gradient: Vec<f64>,
+    maximisers: Maximisers,
+    /// The best pose so far and the current start's, joint angles.
+    best: Vec<f64>,
+    current: Vec<f64>,
+    /// The seed of the row, joint angles, and a spare pose.
+    seed: Vec<f64>,
+    spare: Vec<f64>,
+    /// Whether the sweep was seeded at the anchor instead of the seed (the link measure's
+    /// tie-break, see `maximisers`).
+    from_anchor: bool,
 }
 
-/// A pose found from one start, with what ranks it.
-struct Candidate {
-    /// Joint angles (unwrapped).
-    theta: Vec<f64>,
-    /// The plain sweep's own link angles, when the candidate is that pose untouched: returned
-    /// bit for bit.
-    plain: Option<Vec<f64>>,
+impl Workspace {
+    /// Buffers for an arm of `n` links.
+    pub fn new(n: usize) -> Self {
+        Self {
+            old: vec![P::zero(); n + 1],
+            solved: vec![P::zero(); n + 1],
+            scratch: Scratch::new(n),
+            steps: Steps::new(n),
+            ascent: Ascent::new(n),
+            bounds: Bounds::new(n),
+            none_held: vec![false; n],
+            gradient: vec![0.0; n],
+            maximisers: Maximisers::new(n),
+            best: vec![0.0; n],
+            current: vec![0.0; n],
+            seed: vec![0.0; n],
+            spare: vec![0.0; n],
+            from_anchor: false,
+        }
+    }
+
+    /// The manipulability (link angles, internal units) of link angles `q`.
+    pub fn manipulability(&mut self, chain: &Chain, q: &[f64]) -> f64 {
+        let points = &mut self.scratch.points;
+        joint_points(chain, |i| F([q[i]]), |k, p| points[k] = p);
+        manipulability(points, Wrt::Link).0[0]
+    }
+}
+
+/// What ranks a pose found from one start.
+#[derive(Clone, Copy)]
+struct Rank {
+    /// The plain sweep's pose untouched: its link angles are returned bit for bit.
+    plain: bool,
     violation: f64,
     within: bool,
     score: f64,
 }
 
-impl Candidate {
+impl Rank {
     /// Feasible beats infeasible; then the clearly higher score, or the smaller violation. An
     /// extra start must win by more than 1e-6 (relative): near-ties go to the earlier start
     /// (the seed's own first), so a path seeded from the previous point keeps tracking the
     /// same optimum.
-    fn beats(&self, other: &Candidate) -> bool {
+    fn beats(&self, other: &Rank) -> bool {
         match (self.within, other.within) {
             (true, false) => true,
             (false, true) => false,
@@ -92,112 +139,169 @@ impl Candidate {
     }
 }
 
-/// One row's problem and buffers.
-struct Row<'a> {
+/// One row: its problem, its goal and the block's buffers.
+struct Row<'a, 'w> {
     problem: Problem<'a>,
     goal: Option<Scored<'a>>,
-    scratch: Scratch,
-    steps: Steps,
-    ascent: Ascent,
-    bounds: Bounds,
-    /// No joint held (for the feasibility step).
-    none_held: Vec<bool>,
-    /// The gradient of a candidate's score (not read).
-    gradient: Vec<f64>,
+    work: &'w mut Workspace,
 }
 
-impl Row<'_> {
-    /// The candidate of the exact pose `theta`.
-    fn candidate(&mut self, theta: Vec<f64>, plain: Option<Vec<f64>>) -> Candidate {
+impl Row<'_, '_> {
+    /// The rank of the exact pose `theta`.
+    fn rank(&mut self, theta: &[f64], plain: bool) -> Rank {
         let score = match &self.goal {
             Some(goal) => {
-                self.problem.place(&theta, &mut self.scratch);
-                let g = &mut self.gradient;
-                goal.evaluate(&theta, &self.scratch.points, &mut self.scratch.lanes, g)
+                let scratch = &mut self.work.scratch;
+                self.problem.place(theta, scratch);
+                let g = &mut self.work.gradient;
+                goal.evaluate(theta, &scratch.points, &mut scratch.lanes, g)
             }
             None => 0.0,
         };
-        Candidate {
-            violation: self.problem.violation(&theta),
-            within: self.problem.within(&theta),
-            theta,
+        Rank {
             plain,
+            violation: self.problem.violation(theta),
+            within: self.problem.within(theta),
             score,
         }
     }
 
-    /// From the exact pose `theta`: into the limits, then uphill within them.
-    fn improve(&mut self, theta: &mut [f64], stop: &dyn Fn() -> bool) -> bool {
+    /// From the exact pose in `work.current`: into the limits, then uphill within them.
+    fn improve(&mut self, stop: &dyn Fn() -> bool) -> bool {
+        let work = &mut *self.work;
         let inside = feasible(
             &self.problem,
-            &mut self.scratch,
-            &mut self.steps,
-            &mut self.bounds,
-            &self.none_held,
-            theta,
+            &mut work.scratch,
+            &mut work.steps,
+            &mut work.bounds,
+            &work.none_held,
+            &mut work.current,
         );
         if inside {
-            self.climb(theta, stop);
+            self.climb(stop);
         }
         inside
     }
 
-    /// Uphill for the objective, if any, from the feasible exact pose `theta`.
-    fn climb(&mut self, theta: &mut [f64], stop: &dyn Fn() -> bool) {
+    /// Uphill for the objective, if any, from the feasible exact pose in `work.current`: for
+    /// the link measure alone, straight to a maximiser (from the anchor's sweep, else from
+    /// here) where one keeps the limits; otherwise, or failing that, by the ascent.
+    fn climb(&mut self, stop: &dyn Fn() -> bool) {
         let Some(goal) = &self.goal else {
             return;
         };
+        let work = &mut *self.work;
+        if goal.link_measure_only() {
+            let problem = &self.problem;
+            let (scratch, maximisers) = (&mut work.scratch, &mut work.maximisers);
+            work.spare.copy_from_slice(&work.current);
+            if maximisers::reach(problem, scratch, maximisers, &mut work.spare)
+                && problem.within(&work.spare)
+            {
+                std::mem::swap(&mut work.current, &mut work.spare);
+                return;
+            }
+            if std::mem::take(&mut work.from_anchor) {
+                // No maximiser from the anchor's sweep: climb from the seed's (a warm start)
+                // if it can be brought within the limits, else from here.
+                work.spare.copy_from_slice(&work.current);
+                work.current.copy_from_slice(&work.seed);
+                problem.retract(&mut work.current, scratch);
+                let inside = feasible(
+                    problem,
+                    scratch,
+                    &mut work.steps,
+                    &mut work.bounds,
+                    &work.none_held,
+                    &mut work.current,
+                );
+                if !inside {
+                    std::mem::swap(&mut work.current, &mut work.spare);
+                }
+            }
+        }
         let bounds = self.problem.limits.map(|limits| {
-            self.bounds.around(limits, theta);
-            &self.bounds
+            work.bounds.around(limits, &work.current);
+            &work.bounds
         });
         ascend(
             &self.problem,
-            &mut self.scratch,
-            &mut self.steps,
-            &mut self.ascent,
+            &mut work.scratch,
+            &mut work.steps,
+            &mut work.ascent,
             goal,
             bounds,
-            theta,
+            &mut work.current,
             stop,
         );
     }
 
     /// Whether `best` can no longer be beaten by another start.
-    fn settled(&self, best: &Candidate) -> bool {
+    fn settled(&self, best: &Rank) -> bool {
         best.within
             && self.goal.as_ref().is_none_or(|goal| {
                 let bound = goal.bound();
                 best.score >= bound - 1e-12 * bound.abs().max(1.0)
             })
     }
+
+    /// Keeps the current start's pose if it beats `best`.
+    fn keep_if_better(&mut self, best: &mut Rank) {
+        let work = &mut *self.work;
+        let current = std::mem::take(&mut work.current);
+        let rank = self.rank(&current, false);
+        self.work.current = current;
+        if rank.beats(best) {
+            *best = rank;
+            std::mem::swap(&mut self.work.best, &mut self.work.current);
+        }
+    }
 }
 
-/// Resolves `target` (internal units) from link angles `seed`; `stop` says whether to give up
-/// (the row's result is then discarded by the caller).
+/// Resolves `target` (internal units) from link angles `seed` into `q` (link angles; NaN if
+/// unreachable) and returns the status. `anchor` (link angles) breaks ties between equally good
+/// poses (the seed of a row, the first pose of a path); `stop` says whether to give up (the
+/// row's result is then discarded by the caller).
+#[allow(clippy::too_many_arguments)] // the arm, the options, the row, its stop, buffers, output
 pub(crate) fn resolve(
     chain: &Chain,
     how: &Redundancy<'_>,
     seed: &[f64],
+    anchor: &[f64],
     target: Vec2,
     clamp: bool,
     stop: &dyn Fn() -> bool,
-) -> Resolved {
-    let plain = single(chain, seed, target, clamp);
-    if plain.status == Status::Unreachable || !how.active() {
-        return Resolved {
-            q: plain.link_angles,
-            status: plain.status,
-        };
-    }
+    work: &mut Workspace,
+    q: &mut [f64],
+) -> Status {
     let n = chain.n();
-    // The point solved (the target, or the nearest workspace point when clamped).
-    let solved = Vec2::new(plain.joint_points[2 * n], plain.joint_points[2 * n + 1]);
+    // The link measure's maximisers are a whole set: the one reached from the anchor's sweep
+    // is the tie-break (see `maximisers`).
+    let link_only = how
+        .objective
+        .is_some_and(|o| o.link_measure_only(how.limits.is_some()));
+    work.from_anchor = link_only && anchor != seed;
+    let start = if link_only { anchor } else { seed };
+    let (old, solved) = (&mut work.old, &mut work.solved);
+    let status = single_into(chain, start, target, clamp, old, solved, q);
+    if status == Status::Unreachable {
+        q.fill(f64::NAN);
+        return status;
+    }
+    if !how.active() {
+        return status;
+    }
+    joint_angles(q, &mut work.best);
+    joint_angles(seed, &mut work.seed);
     let problem = Problem {
         chain,
         limits: how.limits,
-        target: chain.internal(solved),
+        // The point solved (the target, or the nearest workspace point when clamped).
+        target: xy(work.solved[n]),
     };
+    if how.objective.is_none() && problem.within(&work.best) {
+        return status; // limits only, already kept: one sweep
+    }
     let goal = how.objective.map(|objective| Scored {
         chain,
         limits: how.limits,
@@ -207,96 +311,76 @@ pub(crate) fn resolve(
     let mut row = Row {
         problem,
         goal,
-        scratch: Scratch::new(n),
-        steps: Steps::new(n),
-        ascent: Ascent::new(n),
-        bounds: Bounds::new(n),
-        none_held: vec![false; n],
-        gradient: vec![0.0; n],
+        work,
     };
-    let mut theta = vec![0.0; n];
-    joint_angles(&plain.link_angles, &mut theta);
     let best = if n == 2 {
-        two_links(&mut row, theta, plain.link_angles)
+        two_links(&mut row)
     } else {
-        starts(&mut row, how, theta, plain.link_angles, stop)
+        starts(&mut row, how, stop)
     };
-    let status = if best.within {
-        plain.status
+    if !best.plain {
+        link_angles(&row.work.best, q);
+    }
+    if best.within {
+        status
     } else {
         Status::OutsideLimits
-    };
-    let q = match best.plain {
-        Some(q) => q,
-        None => {
-            let mut q = vec![0.0; n];
-            link_angles(&best.theta, &mut q);
-            q
-        }
-    };
-    Resolved { q, status }
-}
-
-/// Two links: the sweep's pose or its mirror image, the first that keeps the limits (the
-/// better one with an objective).
-fn two_links(row: &mut Row<'_>, theta: Vec<f64>, plain: Vec<f64>) -> Candidate {
-    let mut mirrored = vec![0.0; 2];
-    exact::mirror(&row.problem, &theta, &mut mirrored, &mut row.scratch);
-    let first = row.candidate(theta, Some(plain));
-    let second = row.candidate(mirrored, None);
-    if second.beats(&first) {
-        second
-    } else {
-        first
     }
 }
 
-/// The seed's start, then extra ones while they can still help.
-fn starts(
-    row: &mut Row<'_>,
-    how: &Redundancy<'_>,
-    theta: Vec<f64>,
-    plain: Vec<f64>,
-    stop: &dyn Fn() -> bool,
-) -> Candidate {
-    let n = theta.len();
-    let untouched = row.problem.within(&theta) && row.goal.is_none();
-    let mut best = row.candidate(theta.clone(), Some(plain));
-    if untouched {
-        return best; // limits only, already kept: one sweep
-    }
-    let mut start_theta = theta;
+/// Two links: the sweep's pose (in `work.best`) or its mirror image, the first that keeps the
+/// limits (the better one with an objective).
+fn two_links(row: &mut Row<'_, '_>) -> Rank {
+    let work = &mut *row.work;
+    exact::mirror(
+        &row.problem,
+        &work.best,
+        &mut work.current,
+        &mut work.scratch,
+    );
+    let best = std::mem::take(&mut row.work.best);
+    let mut rank = row.rank(&best, true);
+    row.work.best = best;
+    row.keep_if_better(&mut rank);
+    rank
+}
+
+/// The seed's start (the sweep's pose, in `work.best`), then extra ones while they can still
+/// help.
+fn starts(row: &mut Row<'_, '_>, how: &Redundancy<'_>, stop: &dyn Fn() -> bool) -> Rank {
+    let n = row.problem.n();
+    let plain = std::mem::take(&mut row.work.best);
+    let mut best = row.rank(&plain, true);
+    row.work.current.copy_from_slice(&plain);
+    row.work.best = plain;
     for start in 0..how.starts.max(1) {
         if start > 0 {
             if stop() || row.settled(&best) {
                 break;
             }
-            start_theta = vec![0.0; n];
-            starts::extra_start(row.problem.limits, start, &mut start_theta);
-            row.problem.retract(&mut start_theta, &mut row.scratch);
+            let work = &mut *row.work;
+            starts::extra_start(row.problem.limits, start, &mut work.current);
+            row.problem.retract(&mut work.current, &mut work.scratch);
         }
-        let mut found = row.improve(&mut start_theta, stop);
+        let mut found = row.improve(stop);
         if !found && start == 0 && n == 3 {
             // Three links: decide the limits exactly instead of by luck with starts.
             let limits = row.problem.limits.expect("infeasible only with limits");
-            let near = &best.theta; // the sweep's own pose
+            let work = &mut *row.work;
+            // Near the sweep's own pose, still in work.best.
             found = exact::three_links(
                 &row.problem,
                 limits,
-                near,
-                &mut start_theta,
-                &mut row.scratch,
+                &work.best,
+                &mut work.current,
+                &mut work.scratch,
             );
-            if found {
-                row.climb(&mut start_theta, stop);
-            } else {
+            if !found {
                 break; // no pose of the target keeps the limits: the least violating stays
             }
+            row.climb(stop);
         }
-        let candidate = row.candidate(std::mem::take(&mut start_theta), None);
-        if candidate.beats(&best) {
-            best = candidate;
-        }
+        row.keep_if_better(&mut best);
         if found && row.goal.is_none() {
             break; // limits only: the first feasible pose
         }

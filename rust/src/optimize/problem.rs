@@ -7,7 +7,7 @@
 //! step to step, so each limited joint lives in one interval `[lo, hi]` of the real line.
 
 use crate::chain::{Chain, Vec2};
-use crate::kernel::{joint_points, sweep};
+use crate::kernel::{joint_points_of, sweep};
 use crate::lanes::{F, P};
 use crate::limits::{wrap, Limits, LIMIT_TOLERANCE};
 use std::f64::consts::TAU;
@@ -61,8 +61,7 @@ impl Problem<'_> {
     /// Forward kinematics of joint angles `theta` into `scratch.points`.
     pub fn place(&self, theta: &[f64], scratch: &mut Scratch) {
         link_angles(theta, &mut scratch.q);
-        let (q, points) = (&scratch.q, &mut scratch.points);
-        joint_points(self.chain, |i| F([q[i]]), |k, p| points[k] = p);
+        joint_points_of(self.chain, &scratch.q, &mut scratch.points);
     }
 
     /// How far the end effector of `scratch.points` is from the target.
@@ -77,8 +76,8 @@ impl Problem<'_> {
     pub fn retract(&self, theta: &mut [f64], scratch: &mut Scratch) {
         let n = self.n();
         link_angles(theta, &mut scratch.q);
-        let (q, old) = (&mut scratch.q, &mut scratch.old);
-        joint_points(self.chain, |i| F([q[i]]), |k, p| old[k] = p);
+        joint_points_of(self.chain, &scratch.q, &mut scratch.old);
+        let (q, old) = (&mut scratch.q, &scratch.old);
         let target = P::new(F([self.target.x]), F([self.target.y]));
         let points = &mut scratch.points;
         let (end, _) = sweep(self.chain, old, target, true, |k, p, angle| {

@@ -4,10 +4,9 @@
 use crate::limits::Limits;
 use std::f64::consts::PI;
 
-/// Start `j >= 1`, joint angles into `theta`: the first is the middle of every limited joint's
-/// range (the pose that a tightly limited arm can most likely bend from), the others a Weyl
-/// (additive recurrence) sequence over each joint's range, or the whole circle for a free
-/// joint. Free joints of the first take the Weyl sequence's first point.
+/// Start `j >= 1`, joint angles into `theta`: a Weyl (additive recurrence) sequence over each
+/// joint's range, or the whole circle for a free joint. (The middle of the ranges is already
+/// one of the feasibility step's own tries.)
 pub(super) fn extra_start(limits: Option<&Limits>, j: usize, theta: &mut [f64]) {
     for (k, slot) in theta.iter_mut().enumerate() {
         // Fractional parts of square roots of primes: a fixed low-discrepancy direction per joint.
@@ -15,7 +14,6 @@ pub(super) fn extra_start(limits: Option<&Limits>, j: usize, theta: &mut [f64]) 
         let u = (j as f64 * alpha + 0.5).fract();
         let arc = limits.and_then(|l| l.arc(k));
         *slot = match arc {
-            Some((start, width)) if j == 1 => start + 0.5 * width.max(0.0),
             Some((start, width)) => start + u * width.max(0.0),
             None => -PI + u * 2.0 * PI,
         };

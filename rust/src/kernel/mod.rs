@@ -17,6 +17,8 @@ use crate::lanes::{F, M, P};
 
 mod measure;
 mod single;
+#[cfg(test)]
+pub(crate) mod tests;
 
 pub(crate) use measure::{log_manipulability, manipulability};
 pub use single::Single;

@@ -23,6 +23,8 @@ mod feasibility;
 mod maximisers;
 mod problem;
 mod starts;
+#[cfg(test)]
+mod tests;
 
 use crate::chain::{Chain, Vec2};
 use crate::kernel::{joint_points, manipulability, single_into, Status, Wrt};

@@ -118,7 +118,7 @@ fn the_careful_determinant_stays_accurate_next_to_a_stretched_pose() {
         assert!((m - exact).abs() <= 1e-13, "eps {eps}: {m} vs {exact}");
     }
     let stretched = manipulability(&points_of(&chain, &[0.3; 4]), Wrt::Link).0[0];
-    assert!(stretched >= 0.0 && stretched < 1e-14);
+    assert!((0.0..1e-14).contains(&stretched));
 }
 
 #[test]

@@ -100,13 +100,22 @@ def test_equal_first_links_keep_their_length_far_closer_to_the_base(distance):
     assert np.abs(links - 1.0).max() <= 2e-12
 
 
-def test_a_limit_broken_by_1e_170_rad_is_broken():
+def test_a_limit_is_kept_to_the_one_tolerance():
+    """``planarik.LIMIT_TOLERANCE`` is the one tolerance of the status: a joint that far past a
+    bound counts as within it (1e-170 rad once came back status 3), any further does not."""
+    tolerance = planarik.LIMIT_TOLERANCE
     limits = [[0.0, 0.0], [-np.inf, np.inf]]
-    result = planarik.solve_batch([1.0, 1.0], [1e-170, 0.0], [[0.0, 0.0]], limits=limits)
-    if result.status[0] == planarik.STATUS_SOLVED:
-        assert result.link_angles[0, 0] == 0.0  # joint 1 exactly on its fixed value
-    else:
-        assert result.status[0] == planarik.STATUS_OUTSIDE_LIMITS
+    for off in (1e-170, 0.5 * tolerance):
+        result = planarik.solve_batch([1.0, 1.0], [off, 0.0], [[0.0, 0.0]], limits=limits)
+        assert result.status[0] == planarik.STATUS_SOLVED
+        assert abs(result.link_angles[0, 0]) <= tolerance
+    # Two links, a target off the base: its only two poses are the pose below (theta_1 10
+    # tolerances past the fixed 0.3) and its mirror image (theta_1 far away): status 3.
+    q = np.array([0.3 + 10 * tolerance, 1.3 + 10 * tolerance])
+    target = planarik.forward_kinematics([1.0, 2.0], q)[-1]
+    limits = [[0.3, 0.3], [-np.inf, np.inf]]
+    result = planarik.solve_batch([1.0, 2.0], q, target[None], limits=limits)
+    assert result.status[0] == planarik.STATUS_OUTSIDE_LIMITS
 
 
 def test_equal_links_and_a_subnormal_target_solve_at_the_base():

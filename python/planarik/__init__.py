@@ -11,7 +11,7 @@ redundant planar manipulators.
 from __future__ import annotations
 
 from . import paths
-from ._core import __version__, simd_path, simd_paths
+from ._core import LIMIT_TOLERANCE, __version__, simd_path, simd_paths
 from .angles import to_joint_angles, to_link_angles
 from .arm import Plan, PlanarArm, Solution
 from .batch import (
@@ -39,6 +39,7 @@ from .objective import Objective
 from .timing import Trajectory, retime
 
 __all__ = [
+    "LIMIT_TOLERANCE",
     "STATUS_CLAMPED",
     "STATUS_OUTSIDE_LIMITS",
     "STATUS_SOLVED",

@@ -9,8 +9,9 @@ import numpy.typing as npt
 # (manipulability measure or None, limit_margin, rest link angles or None, rest_weight)
 _Objective = tuple[str | None, float, npt.NDArray[np.float64] | None, float]
 
+LIMIT_TOLERANCE: float
 __version__: str
-__all__ = ["Arm", "__version__", "set_simd_path", "simd_path", "simd_paths"]
+__all__ = ["LIMIT_TOLERANCE", "Arm", "__version__", "set_simd_path", "simd_path", "simd_paths"]
 
 @final
 class Arm:

@@ -22,6 +22,7 @@ import numpy as np
 import planarik
 
 from ._convert import positive_int
+from ._core import LIMIT_TOLERANCE
 from .arm import limit_violations
 from .errors import InvalidInputError
 from .objective import check_starts, core_objective
@@ -45,8 +46,9 @@ manipulability (``Objective("link")``, ``Objective("joint")``), ``"limits"`` kee
 limits with no objective, ``"objective"`` is the ``objective`` passed to :func:`compare`."""
 # A path is closed when its ends agree to this fraction of the arm's outer reach.
 CLOSED_RTOL = 1e-12
-LIMIT_ATOL = 1e-12
-"""A pose breaks a joint limit when a joint angle is beyond it by more than this (radians)."""
+LIMIT_ATOL = LIMIT_TOLERANCE
+"""A pose breaks a joint limit when a joint angle is beyond it by more than this (radians): the
+core's :data:`planarik.LIMIT_TOLERANCE`, the one tolerance of the status and the optimiser."""
 
 
 @dataclass(frozen=True)

@@ -496,6 +496,7 @@ mod _core {
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         // A bad PLANARIK_SIMD is refused at import, not at the first call.
         super::SimdPath::current()?;
+        m.add("LIMIT_TOLERANCE", crate::LIMIT_TOLERANCE)?;
         m.add("__version__", env!("CARGO_PKG_VERSION"))
     }
 }

@@ -121,8 +121,9 @@ pub(super) fn newton(
 /// `theta` (on the target) moved into the limits. Three tries, cheapest first, each ending in
 /// an exact pose:
 /// 1. [`newton`] from `theta` clamped into its box (the pose nearest the sweep's);
-/// 2. [`newton`] from the middle of every limited joint's range, the free joints as in
-///    `theta` (for tight limits: a pose that can bend every joint either way);
+/// 2. [`newton`] from the arm curled evenly within its ranges, one way, the other way, and
+///    straight in their middle ([`BENDS`]), the free joints as in `theta` (for tight limits:
+///    poses that can bend every joint either way, away from the singular stretched pose);
 /// 3. continuation from `theta`: the box shrinks from one that holds `theta` to the limits in
 ///    [`STAGES`] stages, each a short Newton solve from the last, so the pose tracks a path of
 ///    exact poses instead of jumping to a clamped one far from the target.
@@ -147,15 +148,18 @@ pub(super) fn feasible(
     if newton(problem, scratch, steps, bounds, held, theta) {
         return true;
     }
-    for (k, angle) in theta.iter_mut().enumerate() {
-        *angle = if bounds.lo[k].is_finite() {
-            0.5 * (bounds.lo[k] + bounds.hi[k])
-        } else {
-            steps.origin[k]
-        };
-    }
-    if newton(problem, scratch, steps, bounds, held, theta) {
-        return true;
+    for bend in BENDS {
+        for (k, angle) in theta.iter_mut().enumerate() {
+            let (lo, hi) = (bounds.lo[k], bounds.hi[k]);
+            *angle = if lo.is_finite() {
+                0.5 * (lo + hi) + bend * 0.5 * (hi - lo)
+            } else {
+                steps.origin[k]
+            };
+        }
+        if newton(problem, scratch, steps, bounds, held, theta) {
+            return true;
+        }
     }
     let mut staged = std::mem::take(&mut steps.staged);
     theta.copy_from_slice(&steps.origin);
@@ -173,6 +177,10 @@ pub(super) fn feasible(
     steps.staged = staged;
     inside
 }
+
+/// The curled starts of the second try: each limited joint at the middle of its range plus
+/// this share of its half span.
+const BENDS: [f64; 3] = [0.3, -0.3, 0.0];
 
 /// Stages of the continuation.
 const STAGES: usize = 6;

@@ -116,6 +116,10 @@ impl Workspace {
     }
 }
 
+/// How much higher a later start's objective must be to replace an earlier one's: `1e-3` on
+/// the log of the manipulability is 0.1% of the manipulability itself.
+const CLEAR_WIN: f64 = 1e-3;
+
 /// What ranks a pose found from one start.
 #[derive(Clone, Copy)]
 struct Rank {
@@ -128,14 +132,14 @@ struct Rank {
 
 impl Rank {
     /// Feasible beats infeasible; then the clearly higher score, or the smaller violation. An
-    /// extra start must win by more than 1e-6 (relative): near-ties go to the earlier start
-    /// (the seed's own first), so a path seeded from the previous point keeps tracking the
-    /// same optimum.
-    fn beats(&self, other: &Rank) -> bool {
+    /// extra start must win by more than [`CLEAR_WIN`]: near-ties go to the earlier start (the
+    /// seed's own first), so a path seeded from the previous point keeps tracking the same
+    /// optimum instead of hopping between nearly equal ones.
+    fn beats(&self, other: &Rank, margin: f64) -> bool {
         match (self.within, other.within) {
             (true, false) => true,
             (false, true) => false,
-            (true, true) => self.score > other.score + 1e-6 * other.score.abs().max(1.0),
+            (true, true) => self.score > other.score + margin,
             (false, false) => self.violation < other.violation,
         }
     }
@@ -247,13 +251,14 @@ impl Row<'_, '_> {
             })
     }
 
-    /// Keeps the current start's pose if it beats `best`.
-    fn keep_if_better(&mut self, best: &mut Rank) {
+    /// Keeps the current start's pose if it beats `best`: clearly, for an extra start; at
+    /// all, for the seed's own start against the sweep's pose it improved on.
+    fn keep_if_better(&mut self, best: &mut Rank, extra: bool) {
         let work = &mut *self.work;
         let current = std::mem::take(&mut work.current);
         let rank = self.rank(&current, false);
         self.work.current = current;
-        if rank.beats(best) {
+        if rank.beats(best, if extra { CLEAR_WIN } else { 0.0 }) {
             *best = rank;
             std::mem::swap(&mut self.work.best, &mut self.work.current);
         }
@@ -343,7 +348,7 @@ fn two_links(row: &mut Row<'_, '_>) -> Rank {
     let best = std::mem::take(&mut row.work.best);
     let mut rank = row.rank(&best, true);
     row.work.best = best;
-    row.keep_if_better(&mut rank);
+    row.keep_if_better(&mut rank, false);
     rank
 }
 
@@ -382,7 +387,7 @@ fn starts(row: &mut Row<'_, '_>, how: &Redundancy<'_>, stop: &dyn Fn() -> bool) 
             }
             row.climb(stop);
         }
-        row.keep_if_better(&mut best);
+        row.keep_if_better(&mut best, start > 0);
         if found && row.goal.is_none() {
             break; // limits only: the first feasible pose
         }

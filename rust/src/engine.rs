@@ -454,6 +454,7 @@ impl Job<PathsOut<'_>> for ResolvedPaths<'_> {
                 let out = &mut q.data[row * n..(row + 1) * n];
                 let how = &self.how;
                 let anchor = job.q0.row(b);
+                work.continue_path(point > 0);
                 let code = resolve(
                     chain, how, &seed, anchor, target, job.clamp, &stop, &mut work, out,
                 );

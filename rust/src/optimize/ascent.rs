@@ -19,7 +19,7 @@ use crate::objective::Goal;
 
 /// Iterations of one ascent at most: a converging ascent takes 5-30.
 pub(super) const MAX_ITERATIONS: usize = 100;
-/// Halvings of a step before "no improving step".
+/// Shortenings of a step (by the parabola's peak, or halving) before "no improving step".
 const HALVINGS: usize = 20;
 /// A projected gradient below this (relative) is a local optimum.
 const STATIONARY: f64 = 1e-9;
@@ -39,6 +39,9 @@ pub(super) struct Ascent {
     trial: Vec<f64>,
     /// Joints held on a bound.
     pub held: Vec<bool>,
+    /// Whether the next ascent keeps the curvature pairs of the last one (along a path, where
+    /// the previous point's optimum is the start): its first steps are then near Newton's.
+    pub warm: bool,
     /// The end effector's Jacobian columns at the pose.
     columns: Vec<crate::chain::Vec2>,
     /// Curvature pairs `(s, y)`, `MEMORY` rows of `n`, a ring.
@@ -61,6 +64,7 @@ impl Ascent {
             direction: vec![0.0; n],
             trial: vec![0.0; n],
             held: vec![false; n],
+            warm: false,
             columns: vec![crate::chain::Vec2::zeros(); n],
             s: vec![0.0; MEMORY * n],
             y: vec![0.0; MEMORY * n],
@@ -150,7 +154,9 @@ pub(super) fn ascend(
     stop: &dyn Fn() -> bool,
 ) {
     work.held.fill(false);
-    work.forget();
+    if !std::mem::take(&mut work.warm) {
+        work.forget();
+    }
     problem.place(theta, scratch);
     let mut value = goal.evaluate(theta, &scratch.points, &mut scratch.lanes, &mut work.g);
     if !value.is_finite() {
@@ -240,6 +246,18 @@ pub(super) fn ascend(
                 if v > value + 1e-4 * step * slope {
                     accepted = Some(v);
                     break;
+                }
+                if v.is_finite() {
+                    // The peak of the parabola through f(0), f'(0) and f(step), kept within
+                    // [0.1, 0.5] of the step: one or two trials where halving takes many.
+                    let curvature = v - value - slope * step;
+                    let peak = -slope * step * step / (2.0 * curvature);
+                    step = if peak.is_finite() && curvature < 0.0 {
+                        peak.clamp(0.1 * step, 0.5 * step)
+                    } else {
+                        0.5 * step
+                    };
+                    continue;
                 }
             }
             step *= 0.5;

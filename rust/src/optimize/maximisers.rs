@@ -22,7 +22,7 @@ use nalgebra::{Matrix4, Vector4};
 /// Newton steps of [`reach`] at most.
 const STEPS: usize = 12;
 /// Halvings of a Newton step.
-const HALVINGS: usize = 6;
+const HALVINGS: usize = 3;
 /// A residual below this (relative to the reach, or to `sum(l^2)` for `S`) is rounding.
 const CLOSE: f64 = 1e-13;
 
@@ -110,13 +110,15 @@ pub(super) fn reach(
             if trial.norm() < (1.0 - 1e-4 * alpha) * size {
                 theta.copy_from_slice(&work.trial);
                 residual = trial;
-                accepted = true;
+                // Newton near a root at least halves the residual: slower, there is no
+                // maximiser near (the set does not reach this target): stop early.
+                accepted = residual.norm() <= 0.5 * size;
                 break;
             }
             alpha *= 0.5;
         }
         if !accepted {
-            // Rounding, or no maximiser from here: the columns are the trial's, so refresh.
+            // Rounding, or no maximiser from here: the columns may be a trial's, so refresh.
             problem.place(theta, scratch);
             residual = constraints(problem, scratch, &mut work.columns);
             converged = residual.norm() <= 1e3 * CLOSE * reach;

@@ -85,6 +85,8 @@ pub(crate) struct Workspace {
     /// Whether the sweep was seeded at the anchor instead of the seed (the link measure's
     /// tie-break, see `maximisers`).
     from_anchor: bool,
+    /// See [`Workspace::continue_path`].
+    carry: bool,
 }
 
 impl Workspace {
@@ -105,7 +107,15 @@ impl Workspace {
             seed: vec![0.0; n],
             spare: vec![0.0; n],
             from_anchor: false,
+            carry: false,
         }
+    }
+
+    /// Whether the next row continues a path from the previous one's pose: its ascent then
+    /// starts with the previous ascent's curvature estimate. Set per path point by the caller
+    /// (never across paths or rows, whose results must not depend on their neighbours).
+    pub fn continue_path(&mut self, on: bool) {
+        self.carry = on;
     }
 
     /// The manipulability (link angles, internal units) of link angles `q`.
@@ -361,6 +371,7 @@ fn starts(row: &mut Row<'_, '_>, how: &Redundancy<'_>, stop: &dyn Fn() -> bool) 
     row.work.current.copy_from_slice(&plain);
     row.work.best = plain;
     for start in 0..how.starts.max(1) {
+        row.work.ascent.warm = start == 0 && row.work.carry;
         if start > 0 {
             if stop() || row.settled(&best) {
                 break;

@@ -23,7 +23,10 @@ import threading
 import time
 from dataclasses import dataclass
 
-CASES = ("solve", "plan-previous", "plan-initial")
+CASES = ("solve", "plan-previous", "plan-initial", "one-row", "one-arm-solve")
+"""``one-row``: a single optimised row (``solve_batch``, n = 1000, joint manipulability) whose
+size is its number of starts; ``one-arm-solve``: the same through ``PlanarArm.solve``, which
+keeps the GIL. Both stop inside the row, between the optimiser's iterations and starts."""
 SOLVE_LINKS, PLAN_LINKS, PLAN_POINTS = 1000, 100, 100
 CALIBRATION_SECONDS = 0.3
 
@@ -35,6 +38,26 @@ def make_job(case: str, size: int, threads: int | None):
     import planarik
 
     rng = np.random.default_rng(size)
+    if case.startswith("one-"):
+        lengths = np.random.default_rng(5).uniform(0.5, 2.0, SOLVE_LINKS)
+        seed = np.zeros(SOLVE_LINKS)
+        target = np.array([0.3, 0.2]) * lengths.sum()
+        objective = planarik.Objective("joint")
+        starts = min(size, 1024)  # the most planarik takes; about 13 s here
+        if case == "one-row":
+
+            def job():
+                return planarik.solve_batch(
+                    lengths, seed, target[None], objective=objective, starts=starts, threads=threads
+                )
+
+            return job
+        arm = planarik.PlanarArm(lengths)
+
+        def job():
+            return (arm.solve(target, seed, objective=objective, starts=starts).link_angles,)
+
+        return job
     if case == "solve":
         lengths = rng.uniform(0.5, 2.0, SOLVE_LINKS)
         seed = rng.uniform(-np.pi, np.pi, SOLVE_LINKS)

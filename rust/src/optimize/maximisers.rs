@@ -22,7 +22,10 @@ use nalgebra::{Matrix4, Vector4};
 /// Newton steps of [`reach`] at most.
 const STEPS: usize = 12;
 /// Halvings of a Newton step.
-const HALVINGS: usize = 3;
+const HALVINGS: usize = 6;
+/// Steps in a row that do not halve the residual before giving up: far from a root Newton
+/// may creep for a step or two, near one it converges quadratically.
+const SLOW_STEPS: usize = 3;
 /// A residual below this (relative to the reach, or to `sum(l^2)` for `S`) is rounding.
 const CLOSE: f64 = 1e-13;
 
@@ -87,11 +90,15 @@ pub(super) fn reach(
     problem.place(theta, scratch);
     let mut residual = constraints(problem, scratch, &mut work.columns);
     let mut converged = false;
+    let mut slow = 0;
     for _ in 0..STEPS {
         let size = residual.norm();
         if size <= CLOSE * reach {
             converged = true;
             break;
+        }
+        if slow == SLOW_STEPS {
+            break; // Newton near a root at least halves the residual: no maximiser near
         }
         let Some(lambda) = solve(&work.columns, residual) else {
             break;
@@ -109,10 +116,13 @@ pub(super) fn reach(
             let trial = constraints(problem, scratch, &mut work.columns);
             if trial.norm() < (1.0 - 1e-4 * alpha) * size {
                 theta.copy_from_slice(&work.trial);
+                slow = if trial.norm() <= 0.5 * size {
+                    0
+                } else {
+                    slow + 1
+                };
                 residual = trial;
-                // Newton near a root at least halves the residual: slower, there is no
-                // maximiser near (the set does not reach this target): stop early.
-                accepted = residual.norm() <= 0.5 * size;
+                accepted = true;
                 break;
             }
             alpha *= 0.5;

@@ -120,7 +120,8 @@ pub(super) fn newton(
 
 /// `theta` (on the target) moved into the limits. Three tries, cheapest first, each ending in
 /// an exact pose:
-/// 1. [`newton`] from `theta` clamped into its box (the pose nearest the sweep's);
+/// 1. [`newton`] from `near` if it keeps the limits (the seed: along a path, the previous
+///    point's pose), then from `theta` clamped into its box (the pose nearest the sweep's);
 /// 2. [`newton`] from the arm curled evenly within its ranges, one way, the other way, and
 ///    straight in their middle ([`BENDS`]), the free joints as in `theta` (for tight limits:
 ///    poses that can bend every joint either way, away from the singular stretched pose);
@@ -129,12 +130,14 @@ pub(super) fn newton(
 ///    exact poses instead of jumping to a clamped one far from the target.
 ///
 /// Whether the result is within the limits; if no try is, `theta` holds the last.
+#[allow(clippy::too_many_arguments)] // the problem, its buffers, the box, the poses
 pub(super) fn feasible(
     problem: &Problem<'_>,
     scratch: &mut Scratch,
     steps: &mut Steps,
     bounds: &mut Bounds,
     held: &[bool],
+    near: Option<&[f64]>,
     theta: &mut [f64],
 ) -> bool {
     let Some(limits) = problem.limits else {
@@ -143,8 +146,18 @@ pub(super) fn feasible(
     if problem.within(theta) {
         return true;
     }
-    bounds.around(limits, theta);
     steps.origin.copy_from_slice(theta);
+    if let Some(near) = near.filter(|near| problem.within(near)) {
+        // A seed within the limits (the previous point of a path): the least-norm move from
+        // it onto the target, so consecutive points move as little as they must.
+        theta.copy_from_slice(near);
+        bounds.around(limits, theta);
+        if newton(problem, scratch, steps, bounds, held, theta) {
+            return true;
+        }
+        theta.copy_from_slice(&steps.origin);
+    }
+    bounds.around(limits, theta);
     if newton(problem, scratch, steps, bounds, held, theta) {
         return true;
     }

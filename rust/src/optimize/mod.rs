@@ -182,15 +182,18 @@ impl Row<'_, '_> {
         }
     }
 
-    /// From the exact pose in `work.current`: into the limits, then uphill within them.
-    fn improve(&mut self, stop: &dyn Fn() -> bool) -> bool {
+    /// From the exact pose in `work.current`: into the limits (trying the seed first if
+    /// `from_seed`), then uphill within them.
+    fn improve(&mut self, from_seed: bool, stop: &dyn Fn() -> bool) -> bool {
         let work = &mut *self.work;
+        let near = from_seed.then_some(work.seed.as_slice());
         let inside = feasible(
             &self.problem,
             &mut work.scratch,
             &mut work.steps,
             &mut work.bounds,
             &work.none_held,
+            near,
             &mut work.current,
         );
         if inside {
@@ -229,6 +232,7 @@ impl Row<'_, '_> {
                     &mut work.steps,
                     &mut work.bounds,
                     &work.none_held,
+                    None,
                     &mut work.current,
                 );
                 if !inside {
@@ -380,7 +384,8 @@ fn starts(row: &mut Row<'_, '_>, how: &Redundancy<'_>, stop: &dyn Fn() -> bool) 
             starts::extra_start(row.problem.limits, start, &mut work.current);
             row.problem.retract(&mut work.current, &mut work.scratch);
         }
-        let mut found = row.improve(stop);
+        // The seed's own start may move from the seed itself (see `feasible`).
+        let mut found = row.improve(start == 0, stop);
         if !found && start == 0 && n == 3 {
             // Three links: decide the limits exactly instead of by luck with starts.
             let limits = row.problem.limits.expect("infeasible only with limits");

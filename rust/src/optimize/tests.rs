@@ -228,6 +228,7 @@ fn the_feasibility_step_bends_a_tightly_limited_long_arm() {
         &mut steps,
         &mut bounds,
         &vec![false; n],
+        None,
         &mut theta
     ));
     assert!((xy(scratch.points[n]) - target).norm() <= 1e-12 * chain.reach());

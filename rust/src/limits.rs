@@ -98,7 +98,7 @@ impl Limits {
                 }
                 let inward = inward.min(0.25 * span);
                 let (start, width) = (lower + inward, span - 2.0 * inward);
-                let past = (theta - start).rem_euclid(TAU); // along the arc, [0, 2 pi)
+                let past = along_circle(theta - start); // along the arc, [0, 2 pi)
                 if past <= width {
                     0.0
                 } else if past - width <= TAU - past {
@@ -139,6 +139,26 @@ impl Limits {
             (false, false) => return None,
         };
         (width < TAU).then_some((start, width))
+    }
+}
+
+/// `x` reduced to `[0, 2 pi)`, by a floor instead of `rem_euclid`'s `fmod` (several times
+/// slower; this runs for every joint at every check of the optimiser). For the angles that
+/// occur (a few turns) the two agree to a few ulps.
+#[inline]
+pub(crate) fn along_circle(x: f64) -> f64 {
+    if (0.0..TAU).contains(&x) {
+        return x;
+    }
+    let reduced = x - TAU * (x / TAU).floor();
+    if (0.0..TAU).contains(&reduced) {
+        reduced
+    } else if reduced < 0.0 {
+        reduced + TAU // rounding just below 0
+    } else if reduced >= TAU {
+        0.0 // rounding to 2 pi: the same point as 0
+    } else {
+        reduced // NaN (or an infinite x) stays NaN
     }
 }
 

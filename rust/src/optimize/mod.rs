@@ -174,10 +174,11 @@ impl Row<'_, '_> {
             }
             None => 0.0,
         };
+        let (violation, within) = self.problem.check(theta);
         Rank {
             plain,
-            violation: self.problem.violation(theta),
-            within: self.problem.within(theta),
+            violation,
+            within,
             score,
         }
     }

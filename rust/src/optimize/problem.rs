@@ -9,7 +9,7 @@
 use crate::chain::{Chain, Vec2};
 use crate::kernel::{joint_points_of, sweep};
 use crate::lanes::{F, P};
-use crate::limits::{wrap, Limits, LIMIT_TOLERANCE};
+use crate::limits::{along_circle, wrap, Limits, LIMIT_TOLERANCE};
 use std::f64::consts::TAU;
 
 /// How far inside a bound a clamped joint is put (radians, at most a quarter of its span), so
@@ -91,20 +91,26 @@ impl Problem<'_> {
         }
     }
 
-    /// `sum_k |violation_k|` of joint angles `theta` (0 without limits; not squared, so a
-    /// violation of 1e-170 rad does not underflow to "within").
-    pub fn violation(&self, theta: &[f64]) -> f64 {
-        self.limits.map_or(0.0, |limits| {
-            (0..theta.len())
-                .map(|k| limits.violation(k, theta[k]))
-                .sum()
-        })
-    }
-
     /// Whether every joint of `theta` is within its limits to [`LIMIT_TOLERANCE`].
     pub fn within(&self, theta: &[f64]) -> bool {
         self.limits
             .is_none_or(|limits| (0..theta.len()).all(|k| limits.within(k, theta[k])))
+    }
+
+    /// `sum_k |violation_k|` of joint angles `theta` (0 without limits; not squared, so a
+    /// violation of 1e-170 rad does not underflow to "within"), and [`Self::within`], in one
+    /// pass over the joints.
+    pub fn check(&self, theta: &[f64]) -> (f64, bool) {
+        let Some(limits) = self.limits else {
+            return (0.0, true);
+        };
+        let (mut total, mut within) = (0.0, true);
+        for (k, &angle) in theta.iter().enumerate() {
+            let v = limits.violation(k, angle);
+            total += v;
+            within &= v <= LIMIT_TOLERANCE;
+        }
+        (total, within)
     }
 }
 
@@ -149,7 +155,7 @@ impl Bounds {
                 continue;
             };
             let width = width.max(0.0); // an empty arc: its start is the nearest it gets
-            let past = (angle - start).rem_euclid(TAU);
+            let past = along_circle(angle - start);
             let mut lo = angle - past;
             if past > width && TAU - past < past - width {
                 lo += TAU; // nearer the start, from below

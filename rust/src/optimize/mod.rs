@@ -255,6 +255,21 @@ impl Row<'_, '_> {
             &mut work.current,
             stop,
         );
+        if goal.link_measure_only() {
+            // The ascent may end next to the set of maxima (its last steps slow down there):
+            // Newton from its pose, where it gets there, finishes the job exactly.
+            let problem = &self.problem;
+            work.spare.copy_from_slice(&work.current);
+            if maximisers::reach(
+                problem,
+                &mut work.scratch,
+                &mut work.maximisers,
+                &mut work.spare,
+            ) && problem.within(&work.spare)
+            {
+                std::mem::swap(&mut work.current, &mut work.spare);
+            }
+        }
     }
 
     /// Whether `best` can no longer be beaten by another start.

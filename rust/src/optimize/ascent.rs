@@ -15,6 +15,7 @@
 use super::constraints::{columns_of, project};
 use super::feasibility::{newton, Steps};
 use super::problem::{Bounds, Problem, Scratch};
+use crate::chain::Vec2;
 use crate::objective::Goal;
 
 /// Iterations of one ascent at most: a converging ascent takes 5-30.
@@ -43,7 +44,7 @@ pub(super) struct Ascent {
     /// the previous point's optimum is the start): its first steps are then near Newton's.
     pub warm: bool,
     /// The end effector's Jacobian columns at the pose.
-    columns: Vec<crate::chain::Vec2>,
+    columns: Vec<Vec2>,
     /// Curvature pairs `(s, y)`, `MEMORY` rows of `n`, a ring.
     s: Vec<f64>,
     y: Vec<f64>,
@@ -65,7 +66,7 @@ impl Ascent {
             trial: vec![0.0; n],
             held: vec![false; n],
             warm: false,
-            columns: vec![crate::chain::Vec2::zeros(); n],
+            columns: vec![Vec2::zeros(); n],
             s: vec![0.0; MEMORY * n],
             y: vec![0.0; MEMORY * n],
             rho: vec![0.0; MEMORY],
@@ -131,6 +132,23 @@ impl Ascent {
     fn forget(&mut self) {
         self.pairs = 0;
     }
+
+    /// Lets go of a held joint ([`let_go`], with the projection's multiplier `lambda`) and
+    /// forgets the curvature, which was the old face's; whether there was one.
+    fn release(&mut self, bounds: Option<&Bounds>, theta: &[f64], lambda: Vec2) -> bool {
+        let released = let_go(
+            &self.columns,
+            bounds,
+            theta,
+            &self.g,
+            lambda,
+            &mut self.held,
+        );
+        if released {
+            self.forget();
+        }
+        released
+    }
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -176,15 +194,8 @@ pub(super) fn ascend(
         let lambda = project(&work.columns, |k| !held[k], &work.g, &mut work.projected);
         let stuck = norm(&work.projected) <= STATIONARY * norm(&work.g).max(1.0);
         if stuck {
-            if let_go(
-                &work.columns,
-                bounds,
-                theta,
-                &work.g,
-                lambda,
-                &mut work.held,
-            ) {
-                (work.pairs, has_last) = (0, false);
+            if work.release(bounds, theta, lambda) {
+                has_last = false;
                 continue;
             }
             break;
@@ -264,15 +275,8 @@ pub(super) fn ascend(
         }
         let Some(v) = accepted else {
             problem.place(theta, scratch);
-            if let_go(
-                &work.columns,
-                bounds,
-                theta,
-                &work.g,
-                lambda,
-                &mut work.held,
-            ) {
-                (work.pairs, has_last) = (0, false);
+            if work.release(bounds, theta, lambda) {
+                has_last = false;
                 continue;
             }
             break; // no improving step
@@ -322,11 +326,11 @@ fn blocking(
 /// Lets go of the held joint the objective's gradient `g` pulls inward hardest, by its KKT
 /// multiplier `g_k - a_k . lambda` (`lambda` the projection's multiplier); whether there was one.
 fn let_go(
-    columns: &[crate::chain::Vec2],
+    columns: &[Vec2],
     bounds: Option<&Bounds>,
     theta: &[f64],
     g: &[f64],
-    lambda: crate::chain::Vec2,
+    lambda: Vec2,
     held: &mut [bool],
 ) -> bool {
     let Some(bounds) = bounds else {

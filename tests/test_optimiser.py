@@ -130,3 +130,27 @@ def test_one_start_reaches_the_link_measure_s_bound_wherever_many_starts_do():
     reachable = at_top[32]
     assert reachable.mean() > 0.9  # the case is exercised
     assert at_top[1][reachable].mean() >= 0.99
+
+
+def test_optimised_plans_stay_exact_with_link_angles_in_minus_pi_pi():
+    """A "previous" plan with the link measure once came back 1e6 rad out (a huge least-norm
+    step next to a singular pose), and its end effector 4e-10 off: angles are now wrapped and
+    steps capped. Checked against NumPy forward kinematics of the returned angles."""
+    lengths = np.random.default_rng(1005).uniform(0.5, 2.0, 5)
+    rng = np.random.default_rng(11 * 5 + 200)  # benches/cases.py's plan_case(5, 200, 101)
+    inner, outer = max(0.0, 2 * lengths.max() - lengths.sum()), lengths.sum()
+    radius = np.sqrt(rng.uniform(inner**2, outer**2, 400))
+    angle = rng.uniform(-math.pi, math.pi, 400)
+    ends = np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=1).reshape(200, 2, 2)
+    radius, angle = np.hypot(ends[..., 0], ends[..., 1]), np.arctan2(ends[..., 1], ends[..., 0])
+    s = np.linspace(0.0, 1.0, 101)[None, :]
+    r = radius[:, :1] + s * (radius[:, 1:] - radius[:, :1])
+    a = angle[:, :1] + s * (angle[:, 1:] - angle[:, :1])
+    paths = np.stack([r * np.cos(a), r * np.sin(a)], axis=-1)
+    q0 = rng.uniform(-math.pi, math.pi, 5)
+    for objective in (Objective("link"), Objective("joint")):
+        plan = planarik.plan_batch(lengths, q0, paths, seeding="previous", objective=objective)
+        assert (plan.status == planarik.STATUS_SOLVED).all()
+        miss = np.linalg.norm(end_effector(lengths, plan.link_angles) - paths, axis=-1)
+        assert miss.max() <= 1e-12 * lengths.sum()
+        assert np.abs(plan.link_angles).max() <= math.pi

@@ -14,7 +14,7 @@
 
 use super::constraints::{columns_of, project};
 use super::feasibility::{newton, Steps};
-use super::problem::{Bounds, Problem, Scratch};
+use super::problem::{first_step, Bounds, Problem, Scratch, LARGEST_TURN};
 use crate::chain::Vec2;
 use crate::objective::Goal;
 
@@ -26,8 +26,6 @@ const HALVINGS: usize = 20;
 const STATIONARY: f64 = 1e-9;
 /// Curvature pairs kept by L-BFGS.
 const MEMORY: usize = 6;
-/// The largest turn of any joint in one step, radians: the sweep maps back what stays close.
-const LARGEST_STEP: f64 = 0.5;
 
 /// The ascent's buffers, allocated once per row.
 pub(super) struct Ascent {
@@ -218,12 +216,7 @@ pub(super) fn ascend(
             work.direction.copy_from_slice(&work.projected);
             slope = dot(&work.direction, &work.projected);
         }
-        let largest = work.direction.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        let mut cap = if largest > LARGEST_STEP {
-            LARGEST_STEP / largest
-        } else {
-            1.0
-        };
+        let mut cap = first_step(&work.direction, LARGEST_TURN);
         let blocking = bounds.and_then(|b| blocking(b, theta, &work.direction, &work.held));
         if let Some((_, at)) = blocking {
             cap = cap.min(at);

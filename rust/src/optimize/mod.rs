@@ -29,7 +29,7 @@ mod tests;
 use crate::chain::{Chain, Vec2};
 use crate::kernel::{joint_points, manipulability, single_into, Status, Wrt};
 use crate::lanes::{F, P};
-use crate::limits::Limits;
+use crate::limits::{wrap, Limits};
 use crate::objective::{Goal, Objective, Scored};
 use ascent::{ascend, Ascent};
 use feasibility::{feasible, Steps};
@@ -356,7 +356,9 @@ pub(crate) fn resolve(
         starts(&mut row, how, stop)
     };
     if !best.plain {
+        // Link angles in (-pi, pi], as the sweep gives them.
         link_angles(&row.work.best, q);
+        q.iter_mut().for_each(|angle| *angle = wrap(*angle));
     }
     if best.within {
         status

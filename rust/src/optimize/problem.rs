@@ -114,6 +114,22 @@ impl Problem<'_> {
     }
 }
 
+/// The largest turn of any joint in one step of the feasibility and ascent steps, radians: a
+/// least-norm step next to a singular pose can be huge, and the sweep maps back what stays
+/// close. (Newton onto the link maximisers allows a full turn: its global phase needs it.)
+pub(super) const LARGEST_TURN: f64 = 0.5;
+
+/// The first step length to try along `step`: 1, or less so that no joint turns by more than
+/// `largest_turn` radians.
+pub(super) fn first_step(step: &[f64], largest_turn: f64) -> f64 {
+    let largest = step.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    if largest > largest_turn {
+        largest_turn / largest
+    } else {
+        1.0
+    }
+}
+
 /// Link angles of joint angles: prefix sums.
 pub(super) fn link_angles(theta: &[f64], q: &mut [f64]) {
     let mut sum = 0.0;

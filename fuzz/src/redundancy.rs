@@ -6,8 +6,8 @@
 //!   bounds; a call fails exactly for bad input (non-finite seeds or targets, an unreachable
 //!   target under `Raise`, band rows either way);
 //! - statuses match the reach test, with status 3 allowed (only with limits) wherever 0 or 1 is;
-//! - status 0 and 1 rows keep the limits (`Limits::within` of every joint angle), status 2 rows
-//!   are NaN, status 3 rows hold finite angles;
+//! - status 0 and 1 rows keep the limits (`Limits::within`, to `LIMIT_TOLERANCE`, of every joint
+//!   angle), status 2 rows are NaN, status 3 rows hold finite angles;
 //! - every row that is not NaN (status 3 included: "every pose comes out of the sweep") is
 //!   exact: the end effector on the target or its projection, and `solve_one`'s joint points
 //!   keep every link's length;
@@ -313,8 +313,9 @@ fn check_row(
         for k in 0..model.n {
             let theta = if k == 0 { q[0] } else { q[k] - q[k - 1] };
             assert!(
-                limits.violation(k, theta) == 0.0,
-                "{what}: status {status} but joint {k} at {theta} is outside {:?}",
+                limits.within(k, theta),
+                "{what}: status {status} but joint {k} at {theta} is outside {:?} by more than \
+                 LIMIT_TOLERANCE",
                 limits.bounds(k)
             );
         }

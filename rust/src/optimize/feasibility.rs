@@ -16,7 +16,7 @@
 //! incompatible from here), or after [`NEWTON_STEPS`]. Measured: 2-4 steps on typical targets.
 
 use super::constraints::{columns_of, least_norm};
-use super::problem::{first_step, Bounds, Problem, Scratch, LARGEST_TURN};
+use super::problem::{first_step, Bounds, Problem, Scratch, NEWTON_TURN};
 use crate::chain::Vec2;
 
 /// Gauss-Newton steps at most: a converging solve takes 2-6.
@@ -94,7 +94,7 @@ pub(super) fn newton(
         if least_norm(columns, pulled, miss, &mut steps.step).is_none() {
             break;
         }
-        let mut alpha = first_step(&steps.step, LARGEST_TURN);
+        let mut alpha = first_step(&steps.step, NEWTON_TURN);
         let mut accepted = false;
         for _ in 0..HALVINGS {
             for (k, slot) in steps.trial.iter_mut().enumerate() {

@@ -15,7 +15,7 @@
 //! function of the target and the anchor alone, so a closed path seeded point by point comes
 //! back to its start, and consecutive points move as little as the anchor's sweeps do.
 
-use super::problem::{first_step, xy, Problem, Scratch};
+use super::problem::{first_step, xy, Problem, Scratch, NEWTON_TURN};
 use crate::chain::Vec2;
 use nalgebra::{Matrix4, Vector4};
 
@@ -106,7 +106,7 @@ pub(super) fn reach(
         for (step, column) in work.step.iter_mut().zip(&work.columns) {
             *step = -column.dot(&lambda);
         }
-        let mut alpha = first_step(&work.step, std::f64::consts::PI);
+        let mut alpha = first_step(&work.step, NEWTON_TURN);
         let mut accepted = false;
         for _ in 0..HALVINGS {
             for ((t, a), d) in work.trial.iter_mut().zip(theta.iter()).zip(&work.step) {

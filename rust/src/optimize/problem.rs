@@ -114,10 +114,14 @@ impl Problem<'_> {
     }
 }
 
-/// The largest turn of any joint in one step of the feasibility and ascent steps, radians: a
-/// least-norm step next to a singular pose can be huge, and the sweep maps back what stays
-/// close. (Newton onto the link maximisers allows a full turn: its global phase needs it.)
+/// The largest turn of any joint in one ascent step, radians: the sweep maps back what stays
+/// close.
 pub(super) const LARGEST_TURN: f64 = 0.5;
+
+/// The largest turn of any joint in one Newton step (feasibility, the link maximisers): half a
+/// circle. A least-norm step next to a singular pose can be huge (a 1e6 rad step once left the
+/// angles too large to hold their bits); Newton's global phase needs large ones.
+pub(super) const NEWTON_TURN: f64 = std::f64::consts::PI;
 
 /// The first step length to try along `step`: 1, or less so that no joint turns by more than
 /// `largest_turn` radians.

@@ -179,3 +179,18 @@ def test_a_target_next_to_a_huge_arms_base_is_still_solved_without_a_hole():
     assert result.status[0] == planarik.STATUS_SOLVED
     x, y = mp_end_effector(lengths, result.link_angles[0])
     assert mpmath.hypot(x - mpmath.mpf(1e-300), y - mpmath.mpf(1e-300)) <= 1e-12 * 2e305
+
+
+def test_a_seed_angle_of_1e231_rad_under_limits_still_solves_exactly():
+    """cargo fuzz `redundancy`: the wrap of a huge seed angle lost every bit, and the optimised
+    pose missed its target by 0.3 x reach with status 0."""
+    lengths = np.full(4, 7.64214980373806e190)
+    inf = np.inf
+    limits = [[-inf, inf], [-inf, inf], [-inf, 1.983482895406964], [-inf, inf]]
+    seed = [-3.0265752975167667e231, 0.0, 0.0, 0.0]
+    result = planarik.solve_batch(lengths, seed, [[0.0, 0.0]], limits=limits)
+    assert result.status[0] == planarik.STATUS_SOLVED
+    end = planarik.forward_kinematics(lengths, result.link_angles)[0, -1]
+    assert np.hypot(*end) <= 1e-12 * lengths.sum()
+    theta = planarik.to_joint_angles(result.link_angles)[0]
+    assert np.angle(np.exp(1j * theta[2])) <= 1.983482895406964 + planarik.LIMIT_TOLERANCE

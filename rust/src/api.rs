@@ -13,7 +13,10 @@ pub use crate::kernel::Single;
 use crate::kernel::Status;
 use crate::kernel::Wrt;
 use crate::lanes::{F, P};
-use crate::layout::{plan_inputs, pose_rows, single_inputs, solve_inputs, ArrayRef, Broadcast};
+use crate::layout::{
+    plan_inputs, plan_layout, pose_rows, pose_shape, single_inputs, solve_inputs, solve_layout,
+    ArrayRef, Broadcast,
+};
 pub use crate::optimize::Redundancy;
 use crate::parallel::Rows;
 use crate::policy::{Seeding, Unreachable};
@@ -110,9 +113,10 @@ pub fn joint_points(chain: &Chain, q: &[f64]) -> Vec<Vec2> {
 }
 
 /// The rows of a batch of targets: how many, given seeds `(n,)` or `(B, n)` and targets
-/// `(B, 2)`; fails as [`solve_batch_into`] would on their shapes and values.
+/// `(B, 2)`; fails as [`solve_batch_into`] would on their shapes (their values are checked by
+/// [`solve_batch_into`], once).
 pub fn solve_rows(chain: &Chain, seeds: ArrayRef<'_>, targets: ArrayRef<'_>) -> Result<usize> {
-    solve_inputs(chain.n(), seeds, targets).map(|(_, rows)| rows)
+    solve_layout(chain.n(), seeds, targets).map(|(_, rows)| rows)
 }
 
 /// Solves `targets` `(B, 2)` from `seeds` (link angles, `(n,)` shared by all or `(B, n)`) into
@@ -162,9 +166,10 @@ pub fn solve_batch_into(
 }
 
 /// `(B, M)`: the paths and points of a plan, given `q0` `(n,)` or `(B, n)` and paths `(M, 2)`
-/// or `(B, M, 2)`; fails as [`plan_batch_into`] would on their shapes and values.
+/// or `(B, M, 2)`; fails as [`plan_batch_into`] would on their shapes (their values are checked
+/// by [`plan_batch_into`], once).
 pub fn plan_shape(chain: &Chain, q0: ArrayRef<'_>, paths: ArrayRef<'_>) -> Result<(usize, usize)> {
-    plan_inputs(chain.n(), q0, paths).map(|layout| (layout.batch, layout.points))
+    plan_layout(chain.n(), q0, paths).map(|layout| (layout.batch, layout.points))
 }
 
 /// Output buffers of [`plan_batch_into`], row major: `(B, M, n)`, `(B, M)` and `(B, M)`.
@@ -264,10 +269,10 @@ pub fn plan_batch_into(
     }
 }
 
-/// The number of poses in `q` `(..., n)`; fails as the pose functions would on its shape and
-/// values.
+/// The number of poses in `q` `(..., n)`; fails as the pose functions would on its shape (its
+/// values are checked by them, once).
 pub fn pose_count(chain: &Chain, q: ArrayRef<'_>) -> Result<usize> {
-    pose_rows(chain.n(), q)
+    pose_shape(chain.n(), q)
 }
 
 /// Manipulability of each pose of `q` `(..., n)` (link angles), one value per pose.

@@ -98,6 +98,20 @@ pub(crate) fn solve_inputs<'a>(
     seeds: ArrayRef<'a>,
     targets: ArrayRef<'_>,
 ) -> Result<(Broadcast<'a>, usize)> {
+    let layout = solve_layout(n, seeds, targets)?;
+    seeds.check_finite("seeds")?;
+    targets.check_finite("targets")?;
+    Ok(layout)
+}
+
+/// [`solve_inputs`] of the shapes alone: what the binding needs to size the outputs, without a
+/// scan of every value (done once, by the entry point itself: a serial pass over the inputs
+/// is what a second thread cannot speed up).
+pub(crate) fn solve_layout<'a>(
+    n: usize,
+    seeds: ArrayRef<'a>,
+    targets: ArrayRef<'_>,
+) -> Result<(Broadcast<'a>, usize)> {
     let batch = match targets.shape {
         [rows, 2] => *rows,
         _ => return Err(shape_error("targets", "(B, 2)", targets.shape)),
@@ -110,8 +124,6 @@ pub(crate) fn solve_inputs<'a>(
         );
         return Err(shape_error("seeds", &expected, &[rows, n]));
     }
-    seeds.check_finite("seeds")?;
-    targets.check_finite("targets")?;
     Ok((broadcast, batch))
 }
 
@@ -135,6 +147,18 @@ pub(crate) fn plan_inputs<'a>(
     q0: ArrayRef<'a>,
     paths: ArrayRef<'a>,
 ) -> Result<PlanInputs<'a>> {
+    let layout = plan_layout(n, q0, paths)?;
+    q0.check_finite("q0")?;
+    paths.check_finite("paths")?;
+    Ok(layout)
+}
+
+/// [`plan_inputs`] of the shapes alone (see [`solve_layout`]).
+pub(crate) fn plan_layout<'a>(
+    n: usize,
+    q0: ArrayRef<'a>,
+    paths: ArrayRef<'a>,
+) -> Result<PlanInputs<'a>> {
     let points = match paths.shape {
         [m, 2] | [_, m, 2] => *m,
         _ => return Err(shape_error("paths", "(M, 2) or (B, M, 2)", paths.shape)),
@@ -152,8 +176,6 @@ pub(crate) fn plan_inputs<'a>(
         (Some(rows), _) | (None, Some(rows)) => rows,
         (None, None) => 1,
     };
-    q0.check_finite("q0")?;
-    paths.check_finite("paths")?;
     Ok(PlanInputs {
         q0: q0_rows,
         paths: path_rows,
@@ -164,11 +186,15 @@ pub(crate) fn plan_inputs<'a>(
 
 /// The number of poses in `q` of shape `(..., n)`, checked finite.
 pub(crate) fn pose_rows(n: usize, q: ArrayRef<'_>) -> Result<usize> {
+    let rows = pose_shape(n, q)?;
+    q.check_finite("q")?;
+    Ok(rows)
+}
+
+/// [`pose_rows`] of the shape alone (see [`solve_layout`]).
+pub(crate) fn pose_shape(n: usize, q: ArrayRef<'_>) -> Result<usize> {
     match q.shape.split_last() {
-        Some((&last, leading)) if last == n => {
-            q.check_finite("q")?;
-            Ok(leading.iter().product())
-        }
+        Some((&last, leading)) if last == n => Ok(leading.iter().product()),
         _ => Err(shape_error("q", &format!("(..., {n})"), q.shape)),
     }
 }

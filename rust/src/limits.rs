@@ -142,6 +142,10 @@ impl Limits {
     }
 }
 
+/// Below this size (radians) an angle is reduced by a multiple of `2 pi` computed in floating
+/// point, to a few ulps; beyond it by `rem_euclid`, exactly.
+const EXACT_REDUCTION: f64 = 1e6;
+
 /// `x` reduced to `[0, 2 pi)`, by a floor instead of `rem_euclid`'s `fmod` (several times
 /// slower; this runs for every joint at every check of the optimiser). For the angles that
 /// occur (a few turns) the two agree to a few ulps.
@@ -149,6 +153,9 @@ impl Limits {
 pub(crate) fn along_circle(x: f64) -> f64 {
     if (0.0..TAU).contains(&x) {
         return x;
+    }
+    if x.abs() > EXACT_REDUCTION {
+        return x.rem_euclid(TAU); // see `wrap`
     }
     let reduced = x - TAU * (x / TAU).floor();
     if (0.0..TAU).contains(&reduced) {
@@ -164,7 +171,13 @@ pub(crate) fn along_circle(x: f64) -> f64 {
 
 /// `theta` wrapped to `(-pi, pi]`.
 pub(crate) fn wrap(theta: f64) -> f64 {
-    let wrapped = theta - TAU * (theta / TAU).round();
+    let wrapped = if theta.abs() <= EXACT_REDUCTION {
+        theta - TAU * (theta / TAU).round()
+    } else {
+        // Far out, TAU * round(theta / TAU) is no longer exact enough: fmod is (1e231 rad, a
+        // fuzzer's seed, wrapped to 3e215 the cheap way).
+        theta.rem_euclid(TAU)
+    };
     if wrapped <= -PI {
         wrapped + TAU
     } else if wrapped > PI {

@@ -330,6 +330,8 @@ pub(crate) fn resolve(
     }
     joint_angles(q, &mut work.best);
     joint_angles(seed, &mut work.seed);
+    // A seed may hold any angle (1e231 rad): wrapped, it keeps its bits for the Newton steps.
+    work.seed.iter_mut().for_each(|angle| *angle = wrap(*angle));
     let problem = Problem {
         chain,
         limits: how.limits,

@@ -334,3 +334,42 @@ fn a_row_stops_when_asked() {
     // Asked a handful of times, then it gave up: far fewer than 1000 starts' worth.
     assert!(asked.get() <= 7, "asked {} times", asked.get());
 }
+
+#[test]
+fn a_seed_angle_of_1e231_rad_is_wrapped_exactly() {
+    // Found by cargo fuzz: the cheap wrap (theta - 2 pi round(theta / 2 pi)) left 3e215 rad,
+    // whose Newton steps were lost in rounding, and the pose missed the target by 0.3 x reach.
+    let l = 7.64214980373806e190;
+    let chain = Chain::new(&[l; 4]).unwrap();
+    let inf = f64::INFINITY;
+    let limits = Limits::new(
+        4,
+        &[-inf, inf, -inf, inf, -inf, 1.983482895406964, -inf, inf],
+    )
+    .unwrap();
+    let how = Redundancy {
+        objective: None,
+        limits: Some(&limits),
+        starts: 1,
+    };
+    let seed = [-3.0265752975167667e231, 0.0, 0.0, 0.0];
+    let mut work = Workspace::new(4);
+    let mut q = vec![0.0; 4];
+    let stop = || false;
+    let status = resolve(
+        &chain,
+        &how,
+        &seed,
+        &seed,
+        Vec2::zeros(),
+        false,
+        &stop,
+        &mut work,
+        &mut q,
+    );
+    assert_eq!(status, Status::Solved);
+    let mut theta = vec![0.0; 4];
+    joint_angles(&q, &mut theta);
+    assert!(end_effector(chain.lengths(), &theta).norm() <= 1e-12 * chain.reach());
+    assert!(limits.within(2, theta[2]));
+}

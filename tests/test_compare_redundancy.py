@@ -52,8 +52,9 @@ def wrapped(x):
 
 
 def numpy_violation(q, limits):
-    """Largest distance of a joint angle from its limits: two finite bounds are the arc from
-    lower counter-clockwise to upper, one infinite bound compares the wrapped angle."""
+    """Largest distance of a joint angle from its limits, along the circle: two finite bounds
+    are the arc from lower counter-clockwise to upper, one infinite bound the arc from the other
+    to +-pi (what the wrapped angle can meet); free joints (both infinite) count 0."""
     theta = numpy_joint_angles(q)
     lo, hi = limits[:, 0], limits[:, 1]
     out = np.zeros(theta.shape)
@@ -63,9 +64,11 @@ def numpy_violation(q, limits):
             inside = np.mod(t - lo[k], 2 * np.pi) <= hi[k] - lo[k]
             nearest = np.minimum(np.abs(wrapped(t - lo[k])), np.abs(wrapped(t - hi[k])))
             out[..., k] = np.where(inside, 0.0, nearest)
-        else:
-            w = wrapped(t)
-            out[..., k] = np.maximum(np.maximum(lo[k] - w, w - hi[k]), 0.0)
+        elif np.isfinite(lo[k]) or np.isfinite(hi[k]):
+            a, b = (lo[k], np.pi) if np.isfinite(lo[k]) else (-np.pi, hi[k])
+            inside = np.mod(t - a, 2 * np.pi) <= b - a
+            nearest = np.minimum(np.abs(wrapped(t - a)), np.abs(wrapped(t - b)))
+            out[..., k] = np.where(inside, 0.0, nearest)
     return out.max(axis=-1)
 
 

@@ -80,19 +80,23 @@ class Plan:
 def limit_violations(theta: np.ndarray, limits: np.ndarray) -> np.ndarray:
     """How far each joint angle of ``theta`` (..., n) is outside ``limits`` (n, 2), radians.
 
-    Two finite bounds less than 2 pi apart are an arc from ``lower`` counter-clockwise to
-    ``upper``; with one infinite bound the angle wrapped to (-pi, pi] is compared with the other.
+    As the core reads them: two finite bounds less than 2 pi apart are an arc from ``lower``
+    counter-clockwise to ``upper``; one infinite bound is the arc from the other to +-pi (what
+    the angle wrapped to (-pi, pi] can meet). The distance is measured along the circle; a bound
+    no wrapped angle can meet (``lower > pi``, ``upper <= -pi``) is missed by the wrapped angle's
+    distance to it.
     """
     lower, upper = limits[:, 0], limits[:, 1]
     wrapped = np.angle(np.exp(1j * theta))
     with np.errstate(invalid="ignore"):  # inf - inf on free joints, masked below
-        span = upper - lower
-        past = np.mod(theta - lower, 2 * np.pi)
-        arc = np.where(past <= span, 0.0, np.minimum(past - span, 2 * np.pi - past))
-        one_sided = np.maximum(np.maximum(lower - wrapped, wrapped - upper), 0.0)
-    two_sided = np.isfinite(lower) & np.isfinite(upper)
-    result = np.where(two_sided, np.where(span >= 2 * np.pi, 0.0, arc), one_sided)
-    return np.where(np.isinf(lower) & np.isinf(upper), 0.0, result)
+        start = np.where(np.isfinite(lower), lower, -np.pi)
+        width = np.where(np.isfinite(upper), upper, np.pi) - start
+        past = np.mod(theta - start, 2 * np.pi)
+        arc = np.where(past <= width, 0.0, np.minimum(past - width, 2 * np.pi - past))
+        missed = np.maximum(np.maximum(lower - wrapped, wrapped - upper), 0.0)
+    empty = (width < 0) | (np.isinf(lower) & (upper <= -np.pi))
+    free = (np.isinf(lower) & np.isinf(upper)) | (width >= 2 * np.pi)
+    return np.where(free, 0.0, np.where(empty, missed, arc))
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:

@@ -16,7 +16,9 @@ pub const LIMIT_TOLERANCE: f64 = 1e-10;
 /// Two finite bounds are an arc of the circle, from `lower` counter-clockwise to `upper`: joint
 /// `k` is within them when some `theta_k + 2 pi j` lies in `[lower, upper]`, so `[3.0, 3.5]`
 /// crosses `pi` and `[-pi, pi]` is the whole circle. With one infinite bound, the angle wrapped
-/// to `(-pi, pi]` is compared with the finite one; with two, the joint is free.
+/// to `(-pi, pi]` is compared with the finite one: the arc from the bound to `+-pi`; how far an
+/// angle is outside is measured along the circle, so `-pi` and `pi` count as the one angle they
+/// are. With two infinite bounds, the joint is free.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Limits {
     /// `(lower, upper)` per joint.
@@ -81,34 +83,32 @@ impl Limits {
     /// How far joint angle `theta` of joint `k` (0-based) is outside its bounds, radians (0
     /// within them).
     pub fn violation(&self, k: usize, theta: f64) -> f64 {
-        self.excess(k, theta, 0.0).abs()
+        self.excess(k, theta).abs()
     }
 
-    /// By how much `theta` is past joint `k`'s bounds moved `inward` (at most a quarter of the
-    /// span): positive past the upper one, negative short of the lower one (the nearer of the
-    /// two along the circle), 0 within them. `theta - excess` is the nearest angle within.
-    pub(crate) fn excess(&self, k: usize, theta: f64, inward: f64) -> f64 {
-        let (lower, upper) = self.bounds[k];
-        match (lower.is_finite(), upper.is_finite()) {
-            (false, false) => 0.0,
-            (true, true) => {
-                let span = upper - lower;
-                if span >= TAU {
-                    return 0.0;
-                }
-                let inward = inward.min(0.25 * span);
-                let (start, width) = (lower + inward, span - 2.0 * inward);
-                let past = along_circle(theta - start); // along the arc, [0, 2 pi)
-                if past <= width {
-                    0.0
-                } else if past - width <= TAU - past {
-                    past - width
-                } else {
-                    past - TAU
-                }
-            }
-            (true, false) => (wrap(theta) - (lower + inward)).min(0.0),
-            (false, true) => (wrap(theta) - (upper - inward)).max(0.0),
+    /// By how much `theta` is past joint `k`'s arc ([`Self::arc`]): positive past its end,
+    /// negative short of its start (the nearer of the two along the circle), 0 on it. On the
+    /// circle, so it does not jump where the wrapped angle does (`-pi` and `pi` are one angle).
+    /// An empty arc is missed everywhere: by the distance of the wrapped angle to its bound.
+    pub(crate) fn excess(&self, k: usize, theta: f64) -> f64 {
+        let Some((start, width)) = self.arc(k) else {
+            return 0.0;
+        };
+        if width < 0.0 {
+            let (lower, upper) = self.bounds[k];
+            return if lower.is_finite() {
+                (wrap(theta) - lower).min(0.0)
+            } else {
+                (wrap(theta) - upper).max(0.0)
+            };
+        }
+        let past = along_circle(theta - start); // along the circle from the start, [0, 2 pi)
+        if past <= width {
+            0.0
+        } else if past - width <= TAU - past {
+            past - width
+        } else {
+            past - TAU
         }
     }
 
@@ -129,12 +129,14 @@ impl Limits {
     /// Joint `k`'s allowed angles as an arc of the circle, `(start, width)`: from `start`
     /// counter-clockwise by `width < 2 pi`; `None` for a free joint. One finite bound is the arc
     /// to `+-pi` (what the angle wrapped to `(-pi, pi]` can meet); its width is negative when
-    /// no angle can (a lower bound above `pi`).
+    /// no angle can (a lower bound above `pi`, an upper bound at or below `-pi`).
     pub(crate) fn arc(&self, k: usize) -> Option<(f64, f64)> {
         let (lower, upper) = self.bounds[k];
         let (start, width) = match (lower.is_finite(), upper.is_finite()) {
             (true, true) => (lower, upper - lower),
             (true, false) => (lower, PI - lower),
+            // The wrapped angle is above -pi, so an upper bound of -pi keeps nothing.
+            (false, true) if upper <= -PI => (-PI, -1.0),
             (false, true) => (-PI, upper + PI),
             (false, false) => return None,
         };

@@ -83,18 +83,17 @@ def limit_violations(theta: np.ndarray, limits: np.ndarray) -> np.ndarray:
     As the core reads them: two finite bounds less than 2 pi apart are an arc from ``lower``
     counter-clockwise to ``upper``; one infinite bound is the arc from the other to +-pi (what
     the angle wrapped to (-pi, pi] can meet). The distance is measured along the circle; a bound
-    no wrapped angle can meet (``lower > pi``, ``upper <= -pi``) is missed by the wrapped angle's
-    distance to it.
+    no wrapped angle can meet (``lower > pi``, ``upper < -pi``) is missed everywhere, by the
+    distance to the arc's start plus how far the arc falls short.
     """
     lower, upper = limits[:, 0], limits[:, 1]
-    wrapped = np.angle(np.exp(1j * theta))
     with np.errstate(invalid="ignore"):  # inf - inf on free joints, masked below
         start = np.where(np.isfinite(lower), lower, -np.pi)
         width = np.where(np.isfinite(upper), upper, np.pi) - start
         past = np.mod(theta - start, 2 * np.pi)
         arc = np.where(past <= width, 0.0, np.minimum(past - width, 2 * np.pi - past))
-        missed = np.maximum(np.maximum(lower - wrapped, wrapped - upper), 0.0)
-    empty = (width < 0) | (np.isinf(lower) & (upper <= -np.pi))
+        missed = np.abs(np.angle(np.exp(1j * (theta - start)))) - width
+    empty = width < 0
     free = (np.isinf(lower) & np.isinf(upper)) | (width >= 2 * np.pi)
     return np.where(free, 0.0, np.where(empty, missed, arc))
 

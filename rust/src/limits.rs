@@ -89,18 +89,15 @@ impl Limits {
     /// By how much `theta` is past joint `k`'s arc ([`Self::arc`]): positive past its end,
     /// negative short of its start (the nearer of the two along the circle), 0 on it. On the
     /// circle, so it does not jump where the wrapped angle does (`-pi` and `pi` are one angle).
-    /// An empty arc is missed everywhere: by the distance of the wrapped angle to its bound.
+    /// An empty arc (a one-sided bound beyond `+-pi`) is missed everywhere, continuously: by the
+    /// distance to its start plus how far it falls short.
     pub(crate) fn excess(&self, k: usize, theta: f64) -> f64 {
         let Some((start, width)) = self.arc(k) else {
             return 0.0;
         };
         if width < 0.0 {
-            let (lower, upper) = self.bounds[k];
-            return if lower.is_finite() {
-                (wrap(theta) - lower).min(0.0)
-            } else {
-                (wrap(theta) - upper).max(0.0)
-            };
+            // Past its end by how far the arc is short, plus the way to its start.
+            return wrap(theta - start).abs() - width;
         }
         let past = along_circle(theta - start); // along the circle from the start, [0, 2 pi)
         if past <= width {
@@ -129,14 +126,13 @@ impl Limits {
     /// Joint `k`'s allowed angles as an arc of the circle, `(start, width)`: from `start`
     /// counter-clockwise by `width < 2 pi`; `None` for a free joint. One finite bound is the arc
     /// to `+-pi` (what the angle wrapped to `(-pi, pi]` can meet); its width is negative when
-    /// no angle can (a lower bound above `pi`, an upper bound at or below `-pi`).
+    /// no angle can (a lower bound above `pi`, an upper bound below `-pi`). An upper bound of
+    /// exactly `-pi` (or a lower one of `pi`) keeps the one angle `+-pi`.
     pub(crate) fn arc(&self, k: usize) -> Option<(f64, f64)> {
         let (lower, upper) = self.bounds[k];
         let (start, width) = match (lower.is_finite(), upper.is_finite()) {
             (true, true) => (lower, upper - lower),
             (true, false) => (lower, PI - lower),
-            // The wrapped angle is above -pi, so an upper bound of -pi keeps nothing.
-            (false, true) if upper <= -PI => (-PI, -1.0),
             (false, true) => (-PI, upper + PI),
             (false, false) => return None,
         };

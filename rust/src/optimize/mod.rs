@@ -130,11 +130,20 @@ impl Workspace {
 /// the log of the manipulability is 0.1% of the manipulability itself.
 const CLEAR_WIN: f64 = 1e-3;
 
+/// How close to the target (relative to the reach) a candidate's end effector must be: the
+/// sweep's own answers are within about `1e-15`, the contract is `1e-12`.
+const EXACT: f64 = 1e-13;
+
 /// What ranks a pose found from one start.
 #[derive(Clone, Copy)]
 struct Rank {
     /// The plain sweep's pose untouched: its link angles are returned bit for bit.
     plain: bool,
+    /// Whether the end effector is on the target to [`EXACT`] (the plain pose is the sweep's
+    /// own answer, taken as it is). A pose the sweep mapped back from next to a degenerate
+    /// configuration (a joint within rounding of a reach circle, a near-tangent closure) can
+    /// miss by `sqrt(eps)`: such a candidate never replaces another.
+    exact: bool,
     violation: f64,
     within: bool,
     score: f64,
@@ -146,6 +155,9 @@ impl Rank {
     /// seed's own first), so a path seeded from the previous point keeps tracking the same
     /// optimum instead of hopping between nearly equal ones.
     fn beats(&self, other: &Rank, margin: f64) -> bool {
+        if !self.exact {
+            return false;
+        }
         match (self.within, other.within) {
             (true, false) => true,
             (false, true) => false,
@@ -165,10 +177,11 @@ struct Row<'a, 'w> {
 impl Row<'_, '_> {
     /// The rank of the exact pose `theta`.
     fn rank(&mut self, theta: &[f64], plain: bool) -> Rank {
+        let scratch = &mut self.work.scratch;
+        self.problem.place(theta, scratch);
+        let exact = self.problem.miss(scratch).norm() <= EXACT * self.problem.chain.reach();
         let score = match &self.goal {
             Some(goal) => {
-                let scratch = &mut self.work.scratch;
-                self.problem.place(theta, scratch);
                 let g = &mut self.work.gradient;
                 goal.evaluate(theta, &scratch.points, &mut scratch.lanes, g)
             }
@@ -177,6 +190,7 @@ impl Row<'_, '_> {
         let (violation, within) = self.problem.check(theta);
         Rank {
             plain,
+            exact: plain || exact,
             violation,
             within,
             score,

@@ -74,6 +74,12 @@ pub(crate) trait Goal {
 
     /// A number no pose of the target scores above: once reached, no start can do better.
     fn bound(&self) -> f64;
+
+    /// Whether `value` has reached [`Goal::bound`] (to `1e-12`, relative, its rounding).
+    fn reached(&self, value: f64) -> bool {
+        let bound = self.bound();
+        value >= bound - 1e-12 * bound.abs().max(1.0)
+    }
 }
 
 /// An [`Objective`] on an arm with its limits, for one target.

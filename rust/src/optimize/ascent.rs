@@ -178,12 +178,10 @@ pub(super) fn ascend(
     if !value.is_finite() {
         return;
     }
-    let best = goal.bound();
-    let enough = best - 1e-12 * best.abs().max(1.0);
     let mut last_step = f64::INFINITY;
     let mut has_last = false;
     for _ in 0..MAX_ITERATIONS {
-        if value >= enough || stop() {
+        if goal.reached(value) || stop() {
             break;
         }
         // scratch.points are theta's here.

@@ -25,16 +25,16 @@ mod problem;
 mod starts;
 #[cfg(test)]
 mod tests;
+mod workspace;
 
 use crate::chain::{Chain, Vec2};
-use crate::kernel::{joint_points, manipulability, single_into, Status, Wrt};
-use crate::lanes::{F, P};
+use crate::kernel::{single_into, Status};
 use crate::limits::{wrap, Limits};
 use crate::objective::{Goal, Objective, Scored};
-use ascent::{ascend, Ascent};
-use feasibility::{feasible, Steps};
-use maximisers::Maximisers;
-use problem::{joint_angles, link_angles, xy, Bounds, Problem, Scratch};
+use ascent::ascend;
+use feasibility::feasible;
+use problem::{joint_angles, link_angles, xy, Problem};
+pub(crate) use workspace::Workspace;
 
 /// How a target's pose is chosen: an objective, joint limits, and how many starting poses.
 #[derive(Debug, Clone, Copy)]
@@ -59,70 +59,6 @@ impl Redundancy<'_> {
     /// Whether anything beyond the plain sweep is asked for.
     pub fn active(&self) -> bool {
         self.objective.is_some() || self.limits.is_some()
-    }
-}
-
-/// The buffers of one row, allocated once per block of rows and reused for each.
-pub(crate) struct Workspace {
-    /// The plain sweep's seed points and solution.
-    old: Vec<P<1>>,
-    solved: Vec<P<1>>,
-    scratch: Scratch,
-    steps: Steps,
-    ascent: Ascent,
-    bounds: Bounds,
-    /// No joint held (for the feasibility step).
-    none_held: Vec<bool>,
-    /// The gradient of a candidate's score (not read).
-    gradient: Vec<f64>,
-    maximisers: Maximisers,
-    /// The best pose so far and the current start's, joint angles.
-    best: Vec<f64>,
-    current: Vec<f64>,
-    /// The seed of the row, joint angles, and a spare pose.
-    seed: Vec<f64>,
-    spare: Vec<f64>,
-    /// Whether the sweep was seeded at the anchor instead of the seed (the link measure's
-    /// tie-break, see `maximisers`).
-    from_anchor: bool,
-    /// See [`Workspace::continue_path`].
-    carry: bool,
-}
-
-impl Workspace {
-    /// Buffers for an arm of `n` links.
-    pub fn new(n: usize) -> Self {
-        Self {
-            old: vec![P::zero(); n + 1],
-            solved: vec![P::zero(); n + 1],
-            scratch: Scratch::new(n),
-            steps: Steps::new(n),
-            ascent: Ascent::new(n),
-            bounds: Bounds::new(n),
-            none_held: vec![false; n],
-            gradient: vec![0.0; n],
-            maximisers: Maximisers::new(n),
-            best: vec![0.0; n],
-            current: vec![0.0; n],
-            seed: vec![0.0; n],
-            spare: vec![0.0; n],
-            from_anchor: false,
-            carry: false,
-        }
-    }
-
-    /// Whether the next row continues a path from the previous one's pose: its ascent then
-    /// starts with the previous ascent's curvature estimate. Set per path point by the caller
-    /// (never across paths or rows, whose results must not depend on their neighbours).
-    pub fn continue_path(&mut self, on: bool) {
-        self.carry = on;
-    }
-
-    /// The manipulability (link angles, internal units) of link angles `q`.
-    pub fn manipulability(&mut self, chain: &Chain, q: &[f64]) -> f64 {
-        let points = &mut self.scratch.points;
-        joint_points(chain, |i| F([q[i]]), |k, p| points[k] = p);
-        manipulability(points, Wrt::Link).0[0]
     }
 }
 
@@ -177,24 +113,26 @@ struct Row<'a, 'w> {
 impl Row<'_, '_> {
     /// The rank of the exact pose `theta`.
     fn rank(&mut self, theta: &[f64], plain: bool) -> Rank {
-        let scratch = &mut self.work.scratch;
-        self.problem.place(theta, scratch);
-        let exact = self.problem.miss(scratch).norm() <= EXACT * self.problem.chain.reach();
-        let score = match &self.goal {
-            Some(goal) => {
-                let g = &mut self.work.gradient;
-                goal.evaluate(theta, &scratch.points, &mut scratch.lanes, g)
-            }
-            None => 0.0,
-        };
         let (violation, within) = self.problem.check(theta);
-        Rank {
+        let mut rank = Rank {
             plain,
-            exact: plain || exact,
+            exact: true, // the plain pose is the sweep's own answer, taken as it is
             violation,
             within,
-            score,
+            score: 0.0,
+        };
+        if plain && self.goal.is_none() {
+            return rank; // nothing to measure: no forward kinematics
         }
+        let scratch = &mut self.work.scratch;
+        self.problem.place(theta, scratch);
+        let close = self.problem.miss(scratch).norm() <= EXACT * self.problem.chain.reach();
+        rank.exact = plain || close;
+        if let Some(goal) = &self.goal {
+            let g = &mut self.work.gradient;
+            rank.score = goal.evaluate(theta, &scratch.points, &mut scratch.lanes, g);
+        }
+        rank
     }
 
     /// From the exact pose in `work.current`: into the limits (trying the seed first if
@@ -224,17 +162,14 @@ impl Row<'_, '_> {
         let Some(goal) = &self.goal else {
             return;
         };
+        let link_only = goal.link_measure_only();
+        if link_only && reach_maximiser(&self.problem, self.work) {
+            return;
+        }
         let work = &mut *self.work;
-        if goal.link_measure_only() {
-            let problem = &self.problem;
-            let (scratch, maximisers) = (&mut work.scratch, &mut work.maximisers);
-            work.spare.copy_from_slice(&work.current);
-            if maximisers::reach(problem, scratch, maximisers, &mut work.spare)
-                && problem.within(&work.spare)
-            {
-                std::mem::swap(&mut work.current, &mut work.spare);
-                return;
-            }
+        let problem = &self.problem;
+        if link_only {
+            let scratch = &mut work.scratch;
             if std::mem::take(&mut work.from_anchor) {
                 // No maximiser from the anchor's sweep: climb from the seed's (a warm start)
                 // if it can be brought within the limits, else from here.
@@ -255,12 +190,12 @@ impl Row<'_, '_> {
                 }
             }
         }
-        let bounds = self.problem.limits.map(|limits| {
+        let bounds = problem.limits.map(|limits| {
             work.bounds.around(limits, &work.current);
             &work.bounds
         });
         ascend(
-            &self.problem,
+            problem,
             &mut work.scratch,
             &mut work.steps,
             &mut work.ascent,
@@ -269,30 +204,20 @@ impl Row<'_, '_> {
             &mut work.current,
             stop,
         );
-        if goal.link_measure_only() {
+        if link_only {
             // The ascent may end next to the set of maxima (its last steps slow down there):
             // Newton from its pose, where it gets there, finishes the job exactly.
-            let problem = &self.problem;
-            work.spare.copy_from_slice(&work.current);
-            if maximisers::reach(
-                problem,
-                &mut work.scratch,
-                &mut work.maximisers,
-                &mut work.spare,
-            ) && problem.within(&work.spare)
-            {
-                std::mem::swap(&mut work.current, &mut work.spare);
-            }
+            reach_maximiser(problem, work);
         }
     }
 
     /// Whether `best` can no longer be beaten by another start.
     fn settled(&self, best: &Rank) -> bool {
         best.within
-            && self.goal.as_ref().is_none_or(|goal| {
-                let bound = goal.bound();
-                best.score >= bound - 1e-12 * bound.abs().max(1.0)
-            })
+            && self
+                .goal
+                .as_ref()
+                .is_none_or(|goal| goal.reached(best.score))
     }
 
     /// Keeps the current start's pose if it beats `best`: clearly, for an extra start; at
@@ -307,6 +232,19 @@ impl Row<'_, '_> {
             std::mem::swap(&mut self.work.best, &mut self.work.current);
         }
     }
+}
+
+/// Newton from `work.current` onto a maximiser of the link measure; the pose replaces
+/// `work.current` if it gets there within the limits. Whether it did.
+fn reach_maximiser(problem: &Problem<'_>, work: &mut Workspace) -> bool {
+    work.spare.copy_from_slice(&work.current);
+    let (scratch, maximisers) = (&mut work.scratch, &mut work.maximisers);
+    let reached = maximisers::reach(problem, scratch, maximisers, &mut work.spare)
+        && problem.within(&work.spare);
+    if reached {
+        std::mem::swap(&mut work.current, &mut work.spare);
+    }
+    reached
 }
 
 /// Resolves `target` (internal units) from link angles `seed` into `q` (link angles; NaN if

@@ -331,16 +331,16 @@ def test_raise_names_the_first_unreachable_target():
     targets[900] = (30.0, 0.0)
     with pytest.raises(planarik.UnreachableTargetError, match=r"^targets: .*\[723\]") as caught:
         planarik.solve_batch(L, Q0, targets, unreachable="raise")
-    assert caught.value.index == "[723]"
+    assert caught.value.index == (723,)
     assert (caught.value.distance, caught.value.inner, caught.value.outer) == (20.0, 0.0, 15.0)
     paths = np.ones((2, 10, 2))
     paths[1, 7] = (0.0, -16.0)
     with pytest.raises(planarik.UnreachableTargetError, match=r"^paths: .*\[1, 7\]") as caught:
         planarik.plan_batch(L, Q0, paths, unreachable="raise")
-    assert caught.value.index == "[1, 7]"
+    assert caught.value.index == (1, 7)
     with pytest.raises(planarik.UnreachableTargetError) as caught:
         planarik.plan_batch(L, Q0, paths[1], unreachable="raise")
-    assert caught.value.index == "[7]"
+    assert caught.value.index == (7,)
 
 
 def test_plan_previous_skips_an_unreachable_point():

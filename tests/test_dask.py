@@ -311,7 +311,7 @@ def test_unreachable_under_raise_carries_the_whole_arrays_index(client):
     with pytest.raises(planarik.UnreachableTargetError) as lazy:
         pdask.solve_batch(LENGTHS, Q0, chunked(targets), unreachable="raise").status.compute()
     assert str(lazy.value) == str(eager.value)
-    assert lazy.value.index == eager.value.index == "[17777]"
+    assert lazy.value.index == eager.value.index == (17777,)
     assert (lazy.value.distance, lazy.value.outer) == (eager.value.distance, eager.value.outer)
 
 

@@ -12,20 +12,9 @@ from __future__ import annotations
 
 from . import paths
 from ._core import LIMIT_TOLERANCE, __version__, simd_path, simd_paths
-from .angles import to_joint_angles, to_link_angles
-from .arm import Plan, PlanarArm, Solution
-from .batch import (
-    STATUS_CLAMPED,
-    STATUS_OUTSIDE_LIMITS,
-    STATUS_SOLVED,
-    STATUS_UNREACHABLE,
-    PlanBatchResult,
-    SolveBatchResult,
-    forward_kinematics,
-    manipulability,
-    plan_batch,
-    solve_batch,
-)
+from .angles import limit_violations, to_joint_angles, to_link_angles, wrap
+from .arm import PlanarArm
+from .batch import forward_kinematics, manipulability, plan_batch, solve_batch
 from .compare import Comparison, SeedingSummary, Summary, compare
 from .errors import (
     InvalidDTypeError,
@@ -36,6 +25,16 @@ from .errors import (
     UnreachableTargetError,
 )
 from .objective import Objective
+from .results import (
+    STATUS_CLAMPED,
+    STATUS_OUTSIDE_LIMITS,
+    STATUS_SOLVED,
+    STATUS_UNREACHABLE,
+    Plan,
+    PlanBatchResult,
+    Solution,
+    SolveBatchResult,
+)
 from .timing import Trajectory, retime
 
 __all__ = [
@@ -63,6 +62,7 @@ __all__ = [
     "Trajectory",
     "compare",
     "forward_kinematics",
+    "limit_violations",
     "manipulability",
     "paths",
     "plot",
@@ -73,6 +73,7 @@ __all__ = [
     "solve_batch",
     "to_joint_angles",
     "to_link_angles",
+    "wrap",
 ]
 
 

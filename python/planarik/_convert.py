@@ -1,4 +1,5 @@
-"""Turning user input into the float64 C-contiguous arrays the core reads, and checking options.
+"""Turning user input into the float64 C-contiguous arrays the core reads (the core checks
+their shapes and values, and every option).
 
 Arrays that already are float64 and C-contiguous pass through without a copy; anything else
 numeric is converted once (0-d stays 0-d). Shapes and values are checked by the core, which names
@@ -13,7 +14,6 @@ the unmasked rows ``x[~np.ma.getmaskarray(x).any(axis=-1)]``, or ``x.filled(valu
 from __future__ import annotations
 
 import itertools
-import numbers
 import operator
 from typing import Any
 
@@ -23,8 +23,6 @@ from numpy.ma import MaskedArray
 from .errors import InvalidDTypeError, InvalidInputError, ShapeError
 
 _NUMERIC_KINDS = frozenset("iuf")
-MAX_THREADS = 1024
-"""More worker threads than any machine planarik runs on has cores."""
 
 
 def as_float_array(name: str, value: Any) -> np.ndarray:
@@ -44,9 +42,14 @@ def as_float_array(name: str, value: Any) -> np.ndarray:
     try:
         array = np.asarray(value)
     except (ValueError, TypeError) as error:  # ragged nested lists, for one
-        raise ShapeError(f"{name}: cannot be read as a rectangular array ({error})") from None
+        raise ShapeError(f"{name}: cannot be read as a rectangular array ({error})", name) from None
     if array.dtype.kind not in _NUMERIC_KINDS:
-        raise InvalidDTypeError(f"{name}: expected a real numeric array, got dtype {array.dtype}")
+        raise InvalidDTypeError(
+            f"{name}: expected a real numeric array, got dtype {array.dtype}",
+            name,
+            None,
+            array.dtype,
+        )
     # Aligned too: the core reads doubles in place (a buffer at an odd offset gets a copy).
     if array.dtype.itemsize > 8 and array.dtype.kind == "f":  # long double: may overflow
         with np.errstate(over="ignore"):  # to inf, which the core refuses naming the entry
@@ -57,7 +60,8 @@ def as_float_array(name: str, value: Any) -> np.ndarray:
 def _masked(name: str) -> InvalidInputError:
     return InvalidInputError(
         f"{name}: a masked array is not accepted (its mask would be ignored); select the "
-        f"unmasked rows, or pass {name}.filled(value) to use a value for the masked entries"
+        f"unmasked rows, or pass {name}.filled(value) to use a value for the masked entries",
+        name,
     )
 
 
@@ -86,26 +90,7 @@ MAX_DIMS = 64
 def check_shape(name: str, array: np.ndarray, expected: tuple[int, ...]) -> None:
     """Fails unless ``array.shape == expected``."""
     if array.shape != expected:
-        raise ShapeError(f"{name}: expected shape {expected}, got {array.shape}")
-
-
-def check_threads(threads: Any) -> int | None:
-    """``threads`` as the core wants it: None (all cores) or an integer in 1..MAX_THREADS."""
-    if threads is None:
-        return None
-    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral):
-        raise InvalidInputError(f"threads: expected None or an integer >= 1, got {threads!r}")
-    count = int(threads)
-    if not 1 <= count <= MAX_THREADS:
-        raise InvalidInputError(f"threads: expected None or 1..{MAX_THREADS}, got {count}")
-    return count
-
-
-def check_option(name: str, value: Any) -> str:
-    """An option string (its allowed values are checked by the core)."""
-    if not isinstance(value, str):
-        raise InvalidInputError(f"{name}: expected a string, got {value!r}")
-    return value
+        raise ShapeError(f"{name}: expected shape {expected}, got {array.shape}", name)
 
 
 def positive_int(name: str, value: Any) -> int:
@@ -113,7 +98,7 @@ def positive_int(name: str, value: Any) -> int:
     try:
         count = operator.index(value)
     except TypeError:
-        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}") from None
+        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}", name) from None
     if isinstance(value, bool) or count < 1:
-        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}")
+        raise InvalidInputError(f"{name} must be an integer >= 1, got {value!r}", name)
     return count

@@ -1,17 +1,57 @@
-# The compiled core (rust/src/python.rs). Inputs must already be float64 C-contiguous arrays;
-# planarik's public functions convert them. Checked by `python -m mypy.stubtest planarik._core`.
+# The compiled core (rust/src/python/). Array inputs must already be float64 C-contiguous;
+# planarik's public functions convert them. The core checks every value and option.
+# Checked by `python -m mypy.stubtest planarik._core`.
 
 from typing import final
 
 import numpy as np
 import numpy.typing as npt
 
-# (manipulability measure or None, limit_margin, rest link angles or None, rest_weight)
-_Objective = tuple[str | None, float, npt.NDArray[np.float64] | None, float]
-
 LIMIT_TOLERANCE: float
 __version__: str
-__all__ = ["LIMIT_TOLERANCE", "Arm", "__version__", "set_simd_path", "simd_path", "simd_paths"]
+__all__ = [
+    "LIMIT_TOLERANCE",
+    "Arm",
+    "ErrorDetail",
+    "Objective",
+    "__version__",
+    "limit_violations",
+    "set_simd_path",
+    "simd_path",
+    "simd_paths",
+    "wrap_angles",
+]
+
+_Array = npt.NDArray[np.float64]
+
+@final
+class Objective:
+    """What to maximise over the exact poses of a target (see `planarik.Objective`)."""
+
+    def __new__(
+        cls,
+        manipulability: str | None = ...,
+        limit_margin: float | None = None,
+        rest: object = None,
+        rest_weight: float | None = None,
+    ) -> Objective: ...
+    @property
+    def manipulability(self) -> str | None: ...
+    @property
+    def limit_margin(self) -> float: ...
+    @property
+    def rest(self) -> tuple[float, ...] | None: ...
+    @property
+    def rest_weight(self) -> float: ...
+    def _fields(self) -> tuple[str | None, float, tuple[float, ...] | None, float]: ...
+    def __hash__(self) -> int: ...
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]: ...
+
+@final
+class ErrorDetail:
+    """The core error behind a Python exception (its `_detail`)."""
+
+    def shifted(self, arg: str, starts: list[int]) -> BaseException: ...
 
 @final
 class Arm:
@@ -30,44 +70,50 @@ class Arm:
     def reach(self) -> tuple[float, float]: ...
     def solve(
         self,
-        seed: npt.NDArray[np.float64],
-        target: npt.NDArray[np.float64],
-        unreachable: str = "raise",
-        objective: _Objective | None = None,
-        starts: int = 1,
-    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], int]: ...
+        seed: _Array,
+        target: _Array,
+        *,
+        unreachable: object,
+        objective: object = None,
+        starts: object,
+    ) -> tuple[_Array, _Array, int]: ...
     def solve_batch(
         self,
-        seeds: npt.NDArray[np.float64],
-        targets: npt.NDArray[np.float64],
-        unreachable: str = "nan",
-        threads: int | None = None,
-        objective: _Objective | None = None,
-        starts: int = 1,
-    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
+        seeds: _Array,
+        targets: _Array,
+        *,
+        unreachable: object,
+        threads: object = None,
+        objective: object = None,
+        starts: object,
+    ) -> tuple[_Array, npt.NDArray[np.uint8]]: ...
     def plan_batch(
         self,
-        q0: npt.NDArray[np.float64],
-        paths: npt.NDArray[np.float64],
-        seeding: str = "initial",
-        unreachable: str = "nan",
-        threads: int | None = None,
-        one_path: bool = False,
-        objective: _Objective | None = None,
-        starts: int = 1,
-    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.uint8]]: ...
-    def manipulability(
+        q0: _Array,
+        paths: _Array,
+        *,
+        seeding: object,
+        unreachable: object,
+        threads: object = None,
+        objective: object = None,
+        starts: object,
+    ) -> tuple[_Array, _Array, npt.NDArray[np.uint8]]: ...
+    def plan(
         self,
-        q: npt.NDArray[np.float64],
-        wrt: str = "link",
-        threads: int | None = None,
-    ) -> npt.NDArray[np.float64]: ...
-    def forward_kinematics(
-        self,
-        q: npt.NDArray[np.float64],
-        threads: int | None = None,
-    ) -> npt.NDArray[np.float64]: ...
+        q0: _Array,
+        path: _Array,
+        *,
+        seeding: object,
+        unreachable: object,
+        objective: object = None,
+        starts: object,
+    ) -> tuple[_Array, _Array, npt.NDArray[np.uint8]]: ...
+    def manipulability(self, q: _Array, *, wrt: object, threads: object = None) -> _Array: ...
+    def forward_kinematics(self, q: _Array, *, threads: object = None) -> _Array: ...
+    def jacobian(self, q: _Array, *, wrt: object) -> _Array: ...
 
+def wrap_angles(angles: _Array) -> _Array: ...
+def limit_violations(theta: _Array, limits: _Array) -> _Array: ...
 def simd_path() -> str: ...
 def simd_paths() -> tuple[str, ...]: ...
 def set_simd_path(name: str | None) -> None: ...

@@ -1,4 +1,5 @@
-"""Conversions between link angles and joint angles.
+"""Conversions between link angles and joint angles, the wrap of an angle, and the joint-limit
+test: the last two are the core's own (``planarik._core``), the one definition planarik has.
 
 Link angles ``q`` (the paper's convention, planarik's default) are absolute: ``q_i`` is link
 ``i``'s angle from the x-axis. Joint angles ``theta`` are relative: ``theta_1 = q_1`` and
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _core
 from ._convert import as_float_array
 from .errors import InvalidInputError, ShapeError
 
@@ -48,6 +50,45 @@ def to_link_angles(theta: np.ndarray) -> np.ndarray:
     theta = _angles("theta", theta)
     with np.errstate(over="ignore", invalid="ignore"):  # angles near DBL_MAX: inf is the answer
         return np.cumsum(theta, axis=-1)
+
+
+def wrap(angles: np.ndarray) -> np.ndarray:
+    """Angles wrapped to (-pi, pi], any shape (NaN stays NaN): the wrap the joint limits use.
+
+    Parameters
+    ----------
+    angles : (...) float64
+        Radians.
+
+    Returns
+    -------
+    wrapped : (...) float64
+    """
+    return _core.wrap_angles(as_float_array("angles", angles))
+
+
+def limit_violations(theta: np.ndarray, limits: np.ndarray) -> np.ndarray:
+    """How far each joint angle of ``theta`` (..., n) is outside ``limits`` (n, 2), radians.
+
+    The core's test, the one every check of planarik uses: two finite bounds less than 2 pi
+    apart are an arc from ``lower`` counter-clockwise to ``upper``; one infinite bound is the
+    arc from the other to +-pi (what the angle wrapped to (-pi, pi] can meet); the distance is
+    measured along the circle. A joint is within its limits when its violation is at most
+    :data:`planarik.LIMIT_TOLERANCE`. NaN stays NaN.
+
+    Parameters
+    ----------
+    theta : (..., n) float64
+        Joint angles, radians.
+    limits : (n, 2) float64
+        Lower and upper bounds, as :class:`planarik.PlanarArm` takes them (checked the same way).
+
+    Returns
+    -------
+    violations : (..., n) float64
+        0 within the limits.
+    """
+    return _core.limit_violations(as_float_array("theta", theta), as_float_array("limits", limits))
 
 
 def _angles(name: str, value: np.ndarray) -> np.ndarray:

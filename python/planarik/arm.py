@@ -1,101 +1,31 @@
-"""The object API: a planar arm that solves one target or plans one path.
+"""The object API: a planar arm, with its lengths and limits, that solves, plans and measures.
 
-:class:`PlanarArm` wraps the core's ``Arm``, which holds the validated link lengths: one path
-is a batch of one path (``plan_batch``); one target runs the kernel one row wide, the same
-operations as a row of ``solve_batch`` without the batch machinery (its fixed cost per call is
-what matters).
+:class:`PlanarArm` holds the core's ``Arm`` (built once, with the validated link lengths and
+limits); every method converts its arrays and calls the core with keywords: the core checks
+every value and names the argument. One target runs the kernel one row wide (its fixed cost per
+call is what matters); batches release the GIL and run on all cores.
 """
 
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple
 
 import numpy as np
 
 from . import _core
-from ._convert import as_float_array, check_option, check_shape
-from .angles import to_joint_angles
-from .batch import STATUS_OUTSIDE_LIMITS, STATUS_UNREACHABLE
-from .errors import JointLimitError, ShapeError
-from .objective import Objective, check_starts, core_objective
+from ._convert import as_float_array
+from .angles import limit_violations
+from .objective import Objective
+from .results import (
+    STATUS_UNREACHABLE,
+    Plan,
+    PlanBatchResult,
+    Solution,
+    SolveBatchResult,
+)
 
-
-class Solution(NamedTuple):
-    """One solved target."""
-
-    link_angles: np.ndarray
-    """(n,) float64: link angles, radians (NaN if unreachable under ``unreachable="nan"``)."""
-    joint_points: np.ndarray
-    """(n + 1, 2) float64: joint points, base first, end effector last."""
-    status: int
-    """0 solved, 1 clamped, 2 unreachable (3, outside the limits, raises instead)."""
-
-
-@dataclass(frozen=True)
-class Plan:
-    """A planned path: the configuration at every path point.
-
-    Attributes
-    ----------
-    lengths : (n,) float64
-    path : (M, 2) float64
-        The end-effector points asked for.
-    link_angles : (M, n) float64
-        Link angles at each point, radians; NaN rows where unreachable.
-    joint_points : (M, n + 1, 2) float64
-        Joint points at each point, base first.
-    manipulability : (M,) float64
-        Manipulability with respect to the link angles (the paper's measure).
-    status : (M,) uint8
-        0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits.
-    seeding : str
-        ``"initial"`` or ``"previous"``.
-    """
-
-    lengths: np.ndarray
-    path: np.ndarray
-    link_angles: np.ndarray
-    joint_points: np.ndarray
-    manipulability: np.ndarray
-    status: np.ndarray
-    seeding: str
-
-    @property
-    def joint_angles(self) -> np.ndarray:
-        """(M, n) float64: relative joint angles at each point."""
-        return to_joint_angles(self.link_angles)
-
-    @property
-    def end_effector(self) -> np.ndarray:
-        """(M, 2) float64: where the end effector actually is at each point."""
-        return self.joint_points[:, -1, :]
-
-    def __len__(self) -> int:
-        return len(self.path)
-
-
-def limit_violations(theta: np.ndarray, limits: np.ndarray) -> np.ndarray:
-    """How far each joint angle of ``theta`` (..., n) is outside ``limits`` (n, 2), radians.
-
-    As the core reads them: two finite bounds less than 2 pi apart are an arc from ``lower``
-    counter-clockwise to ``upper``; one infinite bound is the arc from the other to +-pi (what
-    the angle wrapped to (-pi, pi] can meet). The distance is measured along the circle; a bound
-    no wrapped angle can meet (``lower > pi``, ``upper < -pi``) is missed everywhere, by the
-    distance to the arc's start plus how far the arc falls short.
-    """
-    lower, upper = limits[:, 0], limits[:, 1]
-    with np.errstate(invalid="ignore"):  # inf - inf on free joints, masked below
-        start = np.where(np.isfinite(lower), lower, -np.pi)
-        width = np.where(np.isfinite(upper), upper, np.pi) - start
-        past = np.mod(theta - start, 2 * np.pi)
-        arc = np.where(past <= width, 0.0, np.minimum(past - width, 2 * np.pi - past))
-        missed = np.abs(np.angle(np.exp(1j * (theta - start)))) - width
-    empty = width < 0
-    free = (np.isinf(lower) & np.isinf(upper)) | (width >= 2 * np.pi)
-    return np.where(free, 0.0, np.where(empty, missed, arc))
+__all__ = ["Plan", "PlanarArm", "Solution", "limit_violations"]
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
@@ -227,13 +157,71 @@ class PlanarArm:
         shown = "".join(f", {k}={v!r}" for k, v in options.items() if v is not None)
         return f"PlanarArm({self._lengths.tolist()}{shown})"
 
+    def forward_kinematics(self, q: np.ndarray, *, threads: int | None = None) -> np.ndarray:
+        """Joint points of link angles ``q``.
+
+        Parameters
+        ----------
+        q : (..., n) float64
+            Link angles, radians, any leading shape.
+        threads : int or None
+            Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
+
+        Returns
+        -------
+        points : (..., n + 1, 2) float64
+            Base first, end effector last.
+        """
+        return self._core.forward_kinematics(as_float_array("q", q), threads=threads)
+
     def fk(self, q: np.ndarray) -> np.ndarray:
-        """Joint points ``(..., n + 1, 2)`` of link angles ``q`` ``(..., n)``."""
-        return self._core.forward_kinematics(as_float_array("q", q))
+        """Joint points ``(..., n + 1, 2)`` of link angles ``q`` ``(..., n)``: see
+        :meth:`forward_kinematics`."""
+        return self.forward_kinematics(q)
 
     def end_effector(self, q: np.ndarray) -> np.ndarray:
         """End-effector position ``(..., 2)`` of link angles ``q`` ``(..., n)``."""
-        return self.fk(q)[..., -1, :]
+        return self.forward_kinematics(q)[..., -1, :]
+
+    def manipulability(
+        self, q: np.ndarray, *, wrt: str = "link", threads: int | None = None
+    ) -> np.ndarray:
+        """Yoshikawa's manipulability ``sqrt(det(J J^T))`` of the end-effector position.
+
+        Parameters
+        ----------
+        q : (..., n) float64
+            Link angles, radians, any leading shape.
+        wrt : {"link", "joint"}
+            Differentiate by the link angles (the paper's; column i of J is
+            ``l_i (-sin q_i, cos q_i)``, maximum ``sum(l**2) / 2``) or by the joint angles
+            (column k is the sum of the link columns k..n). The two measures differ.
+        threads : int or None
+            As in :meth:`forward_kinematics`.
+
+        Returns
+        -------
+        m : (...) float64
+            ``q.shape[:-1]``; 0 (never NaN) at singular poses.
+        """
+        return self._core.manipulability(as_float_array("q", q), wrt=wrt, threads=threads)
+
+    def jacobian(self, q: np.ndarray, *, wrt: str = "link") -> np.ndarray:
+        """The end effector's Jacobian at link angles ``q``: how it moves per radian.
+
+        Parameters
+        ----------
+        q : (..., n) float64
+            Link angles, radians.
+        wrt : {"link", "joint"}
+            By the link angles (column i is ``l_i (-sin q_i, cos q_i)``) or the joint angles
+            (column k is the sum of the link columns k..n).
+
+        Returns
+        -------
+        jacobian : (..., 2, n) float64
+        """
+        return self._core.jacobian(as_float_array("q", q), wrt=wrt)
 
     def solve(
         self,
@@ -253,13 +241,13 @@ class PlanarArm:
         seed : (n,) float64
             Seed link angles, radians.
         unreachable : {"raise", "nan", "clamp"}
-            See :func:`planarik.solve_batch`; ``"raise"`` raises
-            :class:`UnreachableTargetError` with the distance and the workspace annulus.
+            See :meth:`solve_batch`; ``"raise"`` raises :class:`UnreachableTargetError` with
+            the distance and the workspace annulus.
         objective : Objective or None
             Choose the exact pose that is locally best for it (with the arm's limits); see
-            :func:`planarik.solve_batch`.
+            :meth:`solve_batch`.
         starts : int
-            Starting poses for the objective or the limits (see :func:`planarik.solve_batch`).
+            Starting poses for the objective or the limits (see :meth:`solve_batch`).
 
         Returns
         -------
@@ -273,28 +261,107 @@ class PlanarArm:
         q, points, status = self._core.solve(
             as_float_array("seed", seed),
             as_float_array("target", target),
-            check_option("unreachable", unreachable),
-            core_objective(objective),
-            check_starts(starts),
+            unreachable=unreachable,
+            objective=objective,
+            starts=starts,
         )
-        if status == STATUS_OUTSIDE_LIMITS:
-            raise self._limit_error(q)
         return Solution(q, points, status)
 
-    def _limit_error(self, q: np.ndarray) -> JointLimitError:
-        """The error for a pose ``q`` that breaks the arm's limits: the worst joint named."""
-        assert self._limits is not None
-        theta = to_joint_angles(q)
-        broken = limit_violations(theta, self._limits)
-        joint = int(np.argmax(broken))
-        lower, upper = self._limits[joint]
-        return JointLimitError(
-            f"target: no pose within the joint limits found; the nearest breaks joint {joint} "
-            f"(theta {np.angle(np.exp(1j * theta[joint])):.6g} rad outside "
-            f"[{lower:.6g}, {upper:.6g}] by {broken[joint]:.3g} rad)",
-            joint,
-            float(broken[joint]),
+    def solve_batch(
+        self,
+        seeds: np.ndarray,
+        targets: np.ndarray,
+        *,
+        unreachable: str = "nan",
+        threads: int | None = None,
+        objective: Objective | None = None,
+        starts: int = 1,
+    ) -> SolveBatchResult:
+        """Solve many targets, each from its seed configuration.
+
+        Parameters
+        ----------
+        seeds : (n,) or (B, n) float64
+            Seed link angles, radians: one for all targets, or one per target.
+        targets : (B, 2) float64
+            End-effector targets.
+        unreachable : {"nan", "clamp", "raise"}
+            A target outside the workspace gives a NaN row (status 2), is replaced by its
+            nearest workspace point (status 1), or raises :class:`UnreachableTargetError`
+            before any work.
+        threads : int or None
+            Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
+            A count above the cores is served by the cores.
+        objective : Objective or None
+            Choose, among the exact poses of each target, a local optimum of this objective
+            (see :class:`planarik.Objective`) instead of the plain sweep's pose.
+        starts : int
+            With an objective or limits: ``starts - 1`` extra starting poses (a fixed
+            low-discrepancy set inside the limits), keeping the best. With neither, ignored:
+            the result is bitwise the plain sweep's.
+
+        With :attr:`limits`, every pose returned keeps them, or has status 3 and is the
+        least-violating pose found; without an objective, the limit-satisfying pose nearest
+        the plain sweep's.
+
+        Returns
+        -------
+        SolveBatchResult
+            ``link_angles`` (B, n) and ``status`` (B,).
+        """
+        q, status = self._core.solve_batch(
+            as_float_array("seeds", seeds),
+            as_float_array("targets", targets),
+            unreachable=unreachable,
+            threads=threads,
+            objective=objective,
+            starts=starts,
         )
+        return SolveBatchResult(q, status)
+
+    def plan_batch(
+        self,
+        q0: np.ndarray,
+        paths: np.ndarray,
+        *,
+        seeding: str = "initial",
+        unreachable: str = "nan",
+        threads: int | None = None,
+        objective: Objective | None = None,
+        starts: int = 1,
+    ) -> PlanBatchResult:
+        """Plan many paths of end-effector points.
+
+        Parameters
+        ----------
+        q0 : (n,) or (B, n) float64
+            Initial link angles: one for all paths, or one per path.
+        paths : (M, 2) or (B, M, 2) float64
+            End-effector points: one path for all ``q0``, or one per ``q0``.
+        seeding : {"initial", "previous"}
+            ``"initial"`` (the paper's) solves every point from ``q0``; ``"previous"`` (the
+            Sheng et al. 2006 baseline) solves each point from the previous point's solution,
+            skipping unreachable points.
+        unreachable, threads, objective, starts
+            As in :meth:`solve_batch`, for every path point. "previous" seeding warm-starts
+            each point from the previous point's chosen pose.
+
+        Returns
+        -------
+        PlanBatchResult
+            ``link_angles`` (B, M, n), ``manipulability`` (B, M), ``status`` (B, M); one path
+            and one ``q0`` give B = 1.
+        """
+        q, m, status = self._core.plan_batch(
+            as_float_array("q0", q0),
+            as_float_array("paths", paths),
+            seeding=seeding,
+            unreachable=unreachable,
+            threads=threads,
+            objective=objective,
+            starts=starts,
+        )
+        return PlanBatchResult(q, m, status)
 
     def plan(
         self,
@@ -315,41 +382,33 @@ class PlanarArm:
         path : (M, 2) float64
             End-effector points, e.g. from :mod:`planarik.paths`.
         seeding : {"initial", "previous"}
-            See :func:`planarik.plan_batch`.
+            See :meth:`plan_batch`.
         unreachable : {"nan", "clamp", "raise"}
-            See :func:`planarik.solve_batch`.
+            See :meth:`solve_batch`.
         objective : Objective or None
             Choose each point's exact pose locally best for it (with the arm's limits):
             "previous" warm-starts each point from the previous optimised pose, "initial"
             optimises every point from ``q0``. Points outside the limits get status 3.
         starts : int
-            Starting poses per point (see :func:`planarik.solve_batch`).
+            Starting poses per point (see :meth:`solve_batch`).
 
         Returns
         -------
         Plan
         """
-        q0 = as_float_array("q0", q0)
         path = as_float_array("path", path)
-        check_shape("q0", q0, (self.n,))
-        if path.ndim != 2 or path.shape[1] != 2:
-            raise ShapeError(f"path: expected shape (M, 2), got {path.shape}")
-        # plan_batch's core, told that its paths are the one `path` (for its error messages).
-        q, m, status = self._core.plan_batch(
-            q0,
+        q, m, status = self._core.plan(
+            as_float_array("q0", q0),
             path,
-            check_option("seeding", seeding),
-            check_option("unreachable", unreachable),
-            None,
-            True,
-            core_objective(objective),
-            check_starts(starts),
+            seeding=seeding,
+            unreachable=unreachable,
+            objective=objective,
+            starts=starts,
         )
-        q, m, status = q[0], m[0], status[0]
         points = np.full((len(path), self.n + 1, 2), np.nan)
         solved = status != STATUS_UNREACHABLE
         if solved.any():
-            points[solved] = self.fk(q[solved])
+            points[solved] = self.forward_kinematics(q[solved])
         return Plan(self._lengths, path.copy(), q, points, m, status, seeding)
 
     @classmethod

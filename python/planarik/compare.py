@@ -25,7 +25,6 @@ from ._convert import positive_int
 from ._core import LIMIT_TOLERANCE
 from .arm import limit_violations
 from .errors import InvalidInputError
-from .objective import check_starts, core_objective
 
 __all__ = [
     "Comparison",
@@ -251,7 +250,6 @@ def compare(
         ``drift`` is 0.0 for ``"initial"`` (plain or optimised) on a closed path: every point is
         solved from ``q0``, so the same point gives the same configuration on every loop.
     """
-    core_objective(objective)  # an objective that is not an Objective is refused first
     if not hasattr(arm, "plan"):
         arm = planarik.PlanarArm(arm)
     lengths = np.array(arm.lengths, dtype=np.float64)
@@ -265,7 +263,13 @@ def compare(
     if limits is not None and (own_limits is None or not np.array_equal(own_limits, limits)):
         limited_arm = planarik.PlanarArm(lengths, limits=limits)
     limits = getattr(limited_arm, "limits", None)
-    n_starts = check_starts(starts)
+    # The core checks the options (the objective against these lengths) before any plan: asked
+    # with an empty batch, it does no work.
+    checker = planarik.PlanarArm(lengths, limits=limits)
+    checker.solve_batch(
+        np.zeros(lengths.size), np.empty((0, 2)), objective=objective, starts=starts
+    )
+    n_starts = int(starts)
     n_loops = positive_int("loops", loops)
     if seedings is None:
         seedings = _default_seedings(objective, limits)

@@ -466,5 +466,5 @@ def _shifted(exc: PlanarikError, offset, rowwise: set) -> PlanarikError:
     shifted = copy.copy(exc)
     shifted.args = (f"{match['arg']}: entry {text}" + message[match.end() :],)
     if isinstance(shifted, UnreachableTargetError) and shifted.index is not None:
-        shifted.index = text
+        shifted.index = tuple(index)
     return shifted

@@ -1,10 +1,15 @@
 """planarik's exceptions.
 
 Every exception planarik raises on purpose derives from :class:`PlanarikError` and from the
-builtin a caller would expect, so ``except ValueError`` keeps working.
+builtin a caller would expect, so ``except ValueError`` keeps working. The core writes the
+message and hands over what it is about as data: the argument (``err.arg``), the first bad
+entry's index as a tuple (``err.index``) and the bad value (``err.value``), so a caller can
+re-index or reformat without reading the text.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 __all__ = [
     "InvalidDTypeError",
@@ -17,7 +22,43 @@ __all__ = [
 
 
 class PlanarikError(Exception):
-    """Base class of planarik's exceptions."""
+    """Base class of planarik's exceptions.
+
+    Attributes
+    ----------
+    arg : str or None
+        The argument the error is about, e.g. ``"targets"`` or ``"objective.rest"``.
+    index : tuple of int or None
+        The first bad entry's index in that argument, e.g. ``(723, 0)``; None if no entry.
+    value : object or None
+        The bad value: the entry, the option or count given, or the shape that came.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        arg: str | None = None,
+        index: Any = None,
+        value: Any = None,
+        detail: Any = None,
+    ) -> None:
+        super().__init__(message)
+        self.arg = arg
+        self.index = None if index is None else tuple(int(i) for i in index)
+        self.value = value
+        self._detail = detail  # the core's error, for shifted(); not pickled
+
+    def shifted(self, arg: str, starts: Any) -> PlanarikError:
+        """This error with the index of ``arg`` counted from ``starts`` (one start per leading
+        axis): the entry's place in the whole array when a slice of it was passed. Errors about
+        another argument, or not from the core, come back unchanged."""
+        if self._detail is None:
+            return self
+        return self._detail.shifted(arg, [int(s) for s in starts])
+
+    def __reduce__(self) -> tuple:
+        state = {k: v for k, v in self.__dict__.items() if k != "_detail"}
+        return (type(self), (str(self),), state)
 
 
 class InvalidInputError(PlanarikError, ValueError):
@@ -37,9 +78,11 @@ class UnreachableTargetError(PlanarikError, ValueError):
 
     Attributes
     ----------
-    index : str or None
-        The target's index in its array, e.g. ``"[3]"`` or ``"[0, 7]"``; None for the single
+    index : tuple of int or None
+        The target's index in its array, e.g. ``(3,)`` or ``(0, 7)``; None for the single
         target of ``PlanarArm.solve``.
+    value : (float, float) or None
+        The target.
     distance : float or None
         ``|t|``, the target's distance from the base.
     inner, outer : float or None
@@ -49,13 +92,15 @@ class UnreachableTargetError(PlanarikError, ValueError):
     def __init__(
         self,
         message: str,
-        index: str | None = None,
+        arg: str | None = None,
+        index: Any = None,
+        value: Any = None,
+        detail: Any = None,
         distance: float | None = None,
         inner: float | None = None,
         outer: float | None = None,
     ) -> None:
-        super().__init__(message)
-        self.index = index
+        super().__init__(message, arg, index, value, detail)
         self.distance = distance
         self.inner = inner
         self.outer = outer
@@ -68,11 +113,22 @@ class JointLimitError(PlanarikError, ValueError):
     ----------
     joint : int
         The joint (0-based) the least-violating pose found breaks the most.
+    value : float
+        That joint's angle, wrapped to (-pi, pi].
     violation : float
-        By how much, radians.
+        By how much it is outside its limits, radians.
     """
 
-    def __init__(self, message: str, joint: int, violation: float) -> None:
-        super().__init__(message)
+    def __init__(
+        self,
+        message: str,
+        arg: str | None = None,
+        index: Any = None,
+        value: Any = None,
+        detail: Any = None,
+        joint: int = 0,
+        violation: float = 0.0,
+    ) -> None:
+        super().__init__(message, arg, index, value, detail)
         self.joint = joint
         self.violation = violation

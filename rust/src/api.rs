@@ -7,16 +7,18 @@ use crate::chain::{Chain, Vec2};
 use crate::engine::{
     self, Independent, PoseOutput, Poses, Previous, ResolvedPaths, ResolvedRows, Run,
 };
-use crate::error::{format_index, Error, Result};
+use crate::error::{Error, Result};
 use crate::kernel::goal;
+use crate::kernel::jacobian_column;
 pub use crate::kernel::Single;
 use crate::kernel::Status;
 use crate::kernel::Wrt;
 use crate::lanes::{F, P};
 use crate::layout::{
-    plan_inputs, plan_layout, pose_rows, pose_shape, single_inputs, solve_inputs, solve_layout,
-    ArrayRef, Broadcast,
+    plan_inputs, plan_layout, pose_rows, pose_shape, shape_error, single_inputs, solve_inputs,
+    solve_layout, ArrayRef, Broadcast,
 };
+use crate::limits::Limits;
 pub use crate::optimize::Redundancy;
 use crate::parallel::Rows;
 use crate::policy::{Seeding, Unreachable};
@@ -51,7 +53,7 @@ pub fn solve_one_until(
     target: ArrayRef<'_>,
     policy: Unreachable,
     how: &Redundancy<'_>,
-    interrupted: &dyn Fn() -> bool,
+    interrupted: &(dyn Fn() -> bool + Sync),
 ) -> Result<Single> {
     let n = chain.n();
     single_inputs(n, seed, target)?;
@@ -64,17 +66,16 @@ pub fn solve_one_until(
     if !how.active() {
         return Ok(crate::kernel::single(chain, seed.data, internal, clamp));
     }
-    let stopped = std::cell::Cell::new(false);
-    let stop = || {
-        stopped.set(stopped.get() || interrupted());
-        stopped.get()
-    };
+    // Asked now and then (every 64 checks, at most every 20 ms), as a row of a batch is.
+    let stopped = std::sync::atomic::AtomicBool::new(false);
+    let asking = crate::parallel::Stop::asking(&stopped, interrupted);
+    let stop = || asking.requested();
     let mut work = crate::optimize::Workspace::new(n);
     let mut q = vec![0.0; n];
     let status = crate::optimize::resolve(
         chain, how, seed.data, seed.data, internal, clamp, &stop, &mut work, &mut q,
     );
-    if stopped.get() {
+    if stopped.load(std::sync::atomic::Ordering::Relaxed) {
         return Err(Error::Interrupted);
     }
     let mut single = Single {
@@ -312,6 +313,83 @@ pub fn forward_kinematics_into(
     engine::run(run, Rows::new(out, width), n + 1, &job)
 }
 
+/// Plans one path `(M, 2)` from one `q0` `(n,)`: [`plan_batch_into`] with `B = 1`, whose errors
+/// name the argument `path` (the object API's name for it).
+#[allow(clippy::too_many_arguments)] // as plan_batch_into
+pub fn plan_path_into(
+    chain: &Chain,
+    q0: ArrayRef<'_>,
+    path: ArrayRef<'_>,
+    seeding: Seeding,
+    policy: Unreachable,
+    how: &Redundancy<'_>,
+    run: &Run<'_>,
+    out: PlanOut<'_>,
+) -> Result<()> {
+    path_shape(chain, q0, path)?;
+    plan_batch_into(chain, q0, path, seeding, policy, how, run, out)
+        .map_err(|e| e.renamed("paths", "path"))
+}
+
+/// `M`, the points of one path `(M, 2)` planned from one `q0` `(n,)`; fails as
+/// [`plan_path_into`] would on their shapes.
+pub fn path_shape(chain: &Chain, q0: ArrayRef<'_>, path: ArrayRef<'_>) -> Result<usize> {
+    let n = chain.n();
+    if q0.shape != [n] {
+        return Err(shape_error("q0", &format!("({n},)"), q0.shape));
+    }
+    match path.shape {
+        [m, 2] => Ok(*m),
+        _ => Err(shape_error("path", "(M, 2)", path.shape)),
+    }
+}
+
+/// The Jacobian `(2, n)` of the end effector at each pose of `q` `(..., n)` (link angles), by
+/// `wrt`: column `k` is how the end effector moves per radian of angle `k`. For figures and
+/// checks, one pose at a time (the batch measures never form it).
+pub fn jacobian_into(chain: &Chain, q: ArrayRef<'_>, wrt: Wrt, out: &mut [f64]) -> Result<()> {
+    let n = chain.n();
+    let rows = pose_rows(n, q)?;
+    check_output("jacobian", out.len(), rows * 2 * n)?;
+    let mut points = vec![P::zero(); n + 1];
+    for (pose, jacobian) in q.data.chunks_exact(n).zip(out.chunks_exact_mut(2 * n)) {
+        crate::kernel::joint_points_of(chain, pose, &mut points);
+        let (xs, ys) = jacobian.split_at_mut(n);
+        for k in 0..n {
+            let column = jacobian_column(&points, wrt, k); // before its turn by 90 degrees
+            xs[k] = -column.y.0[0] * chain.scale();
+            ys[k] = column.x.0[0] * chain.scale();
+        }
+    }
+    Ok(())
+}
+
+/// How far each joint angle of `theta` `(..., n)` is outside `limits`, radians, along the circle
+/// (0 within them, to the last bit: compare with [`crate::LIMIT_TOLERANCE`] for "within"); NaN
+/// stays NaN.
+pub fn limit_violations_into(limits: &Limits, theta: ArrayRef<'_>, out: &mut [f64]) -> Result<()> {
+    let n = limits.n();
+    if theta.shape.last() != Some(&n) {
+        return Err(shape_error("theta", &format!("(..., {n})"), theta.shape));
+    }
+    check_output("violations", out.len(), theta.data.len())?;
+    for (row, violations) in theta.data.chunks_exact(n).zip(out.chunks_exact_mut(n)) {
+        for (k, (&angle, violation)) in row.iter().zip(violations).enumerate() {
+            *violation = limits.violation(k, angle);
+        }
+    }
+    Ok(())
+}
+
+/// Each angle wrapped to `(-pi, pi]` (NaN stays NaN): [`crate::limits::wrap`] over an array.
+pub fn wrap_into(angles: &[f64], out: &mut [f64]) -> Result<()> {
+    check_output("wrapped", out.len(), angles.len())?;
+    for (wrapped, &angle) in out.iter_mut().zip(angles) {
+        *wrapped = crate::limits::wrap(angle);
+    }
+    Ok(())
+}
+
 /// Fails unless an output buffer has the `expected` number of entries.
 fn check_output(arg: &'static str, len: usize, expected: usize) -> Result<()> {
     if len == expected {
@@ -338,14 +416,10 @@ fn refuse_unreachable(
         let lanes = P::new(F([target.x]), F([target.y]));
         if !goal(chain, lanes, P::zero()).reachable.get(0) {
             let (inner, outer) = chain.workspace();
-            let index = index(row);
             return Err(Error::Unreachable {
                 arg,
-                index: if index.is_empty() {
-                    String::new()
-                } else {
-                    format_index(&index)
-                },
+                index: index(row),
+                target: [xy[0], xy[1]],
                 distance: xy[0].hypot(xy[1]),
                 inner,
                 outer,

@@ -48,7 +48,7 @@ impl Chain {
             if !value.is_finite() {
                 return Err(Error::NonFinite {
                     arg: "lengths",
-                    index: format!("[{index}]"),
+                    index: vec![index],
                     value,
                 });
             }

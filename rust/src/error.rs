@@ -1,5 +1,7 @@
-//! The one error type of the core. Each variant names the argument and the first bad index, so
-//! the binding can turn it into a Python exception without re-deriving anything.
+//! The one error type of the core. Each variant names the argument, the first bad index and the
+//! bad value as data ([`Error::arg`], [`Error::index`]), so the binding hands them to Python as
+//! attributes and a caller that solved a slice of a larger array can re-count the index
+//! ([`Error::shifted`]) without reading the message.
 
 use thiserror::Error;
 
@@ -17,12 +19,15 @@ pub enum Error {
         got: String,
     },
     /// An entry is NaN or infinite.
-    #[error("{arg}: entry {index} is {value}; every entry must be finite")]
+    #[error(
+        "{arg}: entry {} is {value}; every entry must be finite",
+        format_index(index)
+    )]
     NonFinite {
         /// The argument's name.
         arg: &'static str,
         /// The first bad entry's multi-index, e.g. `[723, 0]`.
-        index: String,
+        index: Vec<usize>,
         /// The bad value, printed.
         value: f64,
     },
@@ -53,14 +58,16 @@ pub enum Error {
     /// A target outside the workspace under the `raise` policy.
     #[error(
         "{arg}: {}distance {} from the base is outside the workspace annulus [{}, {}]",
-        if index.is_empty() { String::new() } else { format!("entry {index} at ") },
+        if index.is_empty() { String::new() } else { format!("entry {} at ", format_index(index)) },
         readable(*distance), readable(*inner), readable(*outer)
     )]
     Unreachable {
         /// The argument holding the target.
         arg: &'static str,
         /// Its multi-index, e.g. `[3]` or `[0, 7]`; empty for a single target.
-        index: String,
+        index: Vec<usize>,
+        /// The target, `(x, y)`.
+        target: [f64; 2],
         /// `|t|`.
         distance: f64,
         /// The inner radius `r_n` of the workspace.
@@ -77,14 +84,33 @@ pub enum Error {
         message: String,
     },
     /// A joint limit that is NaN, the wrong way round or too wide.
-    #[error("limits: entry {index} is {}; {reason}", readable(*value))]
+    #[error("limits: entry {} is {}; {reason}", format_index(index), readable(*value))]
     BadLimits {
-        /// The entry's index, e.g. `[2, 1]`.
-        index: String,
+        /// The entry's index, `[joint, side]` (0 lower, 1 upper).
+        index: [usize; 2],
         /// Its value.
         value: f64,
         /// What is wrong with it.
         reason: &'static str,
+    },
+    /// A single target in reach whose poses all break the joint limits: the least-violating
+    /// pose found breaks joint `joint` the most.
+    #[error(
+        "target: no pose within the joint limits found; the nearest breaks joint {joint} \
+         (theta {} rad outside [{}, {}] by {} rad)",
+        readable(*theta), readable(*lower), readable(*upper), readable(*violation)
+    )]
+    OutsideLimits {
+        /// The joint (0-based) broken the most.
+        joint: usize,
+        /// Its joint angle, wrapped to `(-pi, pi]`.
+        theta: f64,
+        /// Its lower bound.
+        lower: f64,
+        /// Its upper bound.
+        upper: f64,
+        /// How far `theta` is outside them, radians.
+        violation: f64,
     },
     /// The link lengths add up to more than a double holds.
     #[error("lengths: the total reach overflows a 64-bit float")]
@@ -98,36 +124,64 @@ pub enum Error {
 }
 
 impl Error {
+    /// The argument the error is about, as the user wrote it (`objective.rest_weight` for an
+    /// objective's field); `None` for an interrupted call.
+    pub fn arg(&self) -> Option<String> {
+        Some(match self {
+            Error::Shape { arg, .. }
+            | Error::NonFinite { arg, .. }
+            | Error::BadOption { arg, .. }
+            | Error::Unreachable { arg, .. } => (*arg).to_string(),
+            Error::NonPositiveLength { .. } | Error::TooFewLinks { .. } | Error::ReachOverflow => {
+                "lengths".to_string()
+            }
+            Error::BadObjective { field, .. } => format!("objective.{field}"),
+            Error::BadLimits { .. } => "limits".to_string(),
+            Error::OutsideLimits { .. } => "target".to_string(),
+            Error::ThreadPool(_) => "threads".to_string(),
+            Error::Interrupted => return None,
+        })
+    }
+
+    /// The multi-index of the first bad entry in its argument, if the error names one.
+    pub fn index(&self) -> Option<Vec<usize>> {
+        match self {
+            Error::NonFinite { index, .. } => Some(index.clone()),
+            Error::Unreachable { index, .. } if !index.is_empty() => Some(index.clone()),
+            Error::NonPositiveLength { index, .. } => Some(vec![*index]),
+            Error::BadLimits { index, .. } => Some(index.to_vec()),
+            _ => None,
+        }
+    }
+
     /// The same error, about argument `to` where it named `from`: for an API that takes one
     /// path (`path`) where the batch function takes many (`paths`).
-    pub fn renamed(self, from: &str, to: &'static str) -> Self {
-        let rename = |arg: &'static str| if arg == from { to } else { arg };
-        match self {
-            Error::Shape { arg, expected, got } => Error::Shape {
-                arg: rename(arg),
-                expected,
-                got,
-            },
-            Error::NonFinite { arg, index, value } => Error::NonFinite {
-                arg: rename(arg),
-                index,
-                value,
-            },
-            Error::Unreachable {
-                arg,
-                index,
-                distance,
-                inner,
-                outer,
-            } => Error::Unreachable {
-                arg: rename(arg),
-                index,
-                distance,
-                inner,
-                outer,
-            },
-            other => other,
+    pub fn renamed(mut self, from: &str, to: &'static str) -> Self {
+        if let Error::Shape { arg, .. }
+        | Error::NonFinite { arg, .. }
+        | Error::Unreachable { arg, .. } = &mut self
+        {
+            if *arg == from {
+                *arg = to;
+            }
         }
+        self
+    }
+
+    /// The same error with its index counted in a larger array of which the call's `arg` was a
+    /// slice starting at `starts` (one start per leading axis): how a chunked caller (dask)
+    /// names the entry in the whole array. Errors about other arguments are unchanged.
+    pub fn shifted(mut self, arg: &str, starts: &[usize]) -> Self {
+        if let Error::NonFinite { arg: a, index, .. } | Error::Unreachable { arg: a, index, .. } =
+            &mut self
+        {
+            if *a == arg {
+                for (i, start) in index.iter_mut().zip(starts) {
+                    *i += start;
+                }
+            }
+        }
+        self
     }
 }
 

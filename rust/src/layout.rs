@@ -2,7 +2,7 @@
 //! how many rows there are, and the checks (shape, finiteness) that name the argument and the
 //! first bad index. Every input is checked here once, before any work.
 
-use crate::error::{format_index, Error, Result};
+use crate::error::{Error, Result};
 
 /// A borrowed row-major float64 array: its entries and its shape.
 #[derive(Debug, Clone, Copy)]
@@ -26,7 +26,7 @@ impl<'a> ArrayRef<'a> {
             None => Ok(()),
             Some(flat) => Err(Error::NonFinite {
                 arg,
-                index: format_index(&unravel(flat, self.shape)),
+                index: unravel(flat, self.shape),
                 value: self.data[flat],
             }),
         }

@@ -28,8 +28,9 @@ mod policy;
 mod python;
 
 pub use api::{
-    forward_kinematics_into, joint_points, manipulability_into, plan_batch_into, plan_shape,
-    pose_count, solve_batch_into, solve_one, solve_one_until, solve_rows, PlanOut, Redundancy,
+    forward_kinematics_into, jacobian_into, joint_points, limit_violations_into,
+    manipulability_into, path_shape, plan_batch_into, plan_path_into, plan_shape, pose_count,
+    solve_batch_into, solve_one, solve_one_until, solve_rows, wrap_into, PlanOut, Redundancy,
     Single,
 };
 pub use chain::{Chain, Vec2};
@@ -38,6 +39,6 @@ pub use engine::Run;
 pub use error::{Error, Result};
 pub use kernel::{Status, Wrt, REACH_TOLERANCE};
 pub use layout::{check_lengths_shape, ArrayRef};
-pub use limits::{Limits, LIMIT_TOLERANCE};
+pub use limits::{wrap, Limits, LIMIT_TOLERANCE};
 pub use objective::Objective;
-pub use policy::{threads, Seeding, Unreachable, MAX_THREADS};
+pub use policy::{starts, threads, Seeding, Unreachable, MAX_STARTS, MAX_THREADS};

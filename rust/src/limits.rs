@@ -46,7 +46,7 @@ impl Limits {
             });
         }
         let bad = |k: usize, side: usize, reason: &'static str| Error::BadLimits {
-            index: format!("[{k}, {side}]"),
+            index: [k, side],
             value: data[2 * k + side],
             reason,
         };
@@ -123,6 +123,29 @@ impl Limits {
         self.violation(k, theta) <= LIMIT_TOLERANCE
     }
 
+    /// The error for link angles `q` that break these limits: the joint broken the most named,
+    /// with its angle, bounds and violation (what a single solve raises for status 3).
+    pub fn outside(&self, q: &[f64]) -> Error {
+        let theta = |k: usize| if k == 0 { q[0] } else { q[k] - q[k - 1] };
+        let (joint, violation) = (0..self.n())
+            .map(|k| (k, self.violation(k, theta(k))))
+            .fold((0, f64::NEG_INFINITY), |best, this| {
+                if this.1 > best.1 {
+                    this
+                } else {
+                    best
+                }
+            });
+        let (lower, upper) = self.bounds[joint];
+        Error::OutsideLimits {
+            joint,
+            theta: wrap(theta(joint)),
+            lower,
+            upper,
+            violation,
+        }
+    }
+
     /// Joint `k`'s allowed angles as an arc of the circle, `(start, width)`: from `start`
     /// counter-clockwise by `width < 2 pi`; `None` for a free joint. One finite bound is the arc
     /// to `+-pi` (what the angle wrapped to `(-pi, pi]` can meet); its width is negative when
@@ -167,8 +190,9 @@ pub(crate) fn along_circle(x: f64) -> f64 {
     }
 }
 
-/// `theta` wrapped to `(-pi, pi]`.
-pub(crate) fn wrap(theta: f64) -> f64 {
+/// `theta` wrapped to `(-pi, pi]`: the one wrap of planarik (the Python package's
+/// `planarik.angles.wrap` is this function).
+pub fn wrap(theta: f64) -> f64 {
     let wrapped = if theta.abs() <= EXACT_REDUCTION {
         theta - TAU * (theta / TAU).round()
     } else {

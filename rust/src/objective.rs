@@ -44,12 +44,6 @@ impl Objective {
             }
         }
         if let Some(rest) = &rest {
-            if rest.len() != n {
-                return Err(Error::BadObjective {
-                    field: "rest",
-                    message: format!("expected shape ({n},), got ({},)", rest.len()),
-                });
-            }
             if let Some(k) = rest.iter().position(|v| !v.is_finite()) {
                 return Err(Error::BadObjective {
                     field: "rest",
@@ -57,12 +51,26 @@ impl Objective {
                 });
             }
         }
-        Ok(Self {
+        let objective = Self {
             measure,
             limit_margin,
             rest,
             rest_weight,
-        })
+        };
+        objective.check_links(n)?;
+        Ok(objective)
+    }
+
+    /// Fails unless the rest pose, if any, has one angle per link of an arm of `n` links: an
+    /// objective is checked once when made, and against each arm it is used with.
+    pub fn check_links(&self, n: usize) -> Result<()> {
+        match &self.rest {
+            Some(rest) if rest.len() != n => Err(Error::BadObjective {
+                field: "rest",
+                message: format!("expected shape ({n},), got ({},)", rest.len()),
+            }),
+            _ => Ok(()),
+        }
     }
 }
 

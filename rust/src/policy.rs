@@ -79,6 +79,21 @@ impl Wrt {
 /// cores with the cores it has, so asking for more builds nothing more.
 pub const MAX_THREADS: i64 = 1024;
 
+/// The most starting poses a call may ask for.
+pub const MAX_STARTS: i64 = 1024;
+
+/// A count of starting poses as given: `1..=MAX_STARTS`.
+pub fn starts(starts: i64) -> Result<usize> {
+    match starts {
+        1..=MAX_STARTS => Ok(starts as usize),
+        _ => Err(Error::BadOption {
+            arg: "starts",
+            allowed: "an integer in 1..1024",
+            got: starts.to_string(),
+        }),
+    }
+}
+
 /// A thread count as given: `None` for the default pool, otherwise `1..=MAX_THREADS`.
 pub fn threads(threads: Option<i64>) -> Result<Option<usize>> {
     match threads {

@@ -97,7 +97,7 @@ fn errors_name_the_argument_and_the_first_bad_row() {
     )
     .unwrap_err();
     assert!(
-        matches!(err, Error::Unreachable { ref index, .. } if index == "[10]"),
+        matches!(err, Error::Unreachable { ref index, .. } if *index == [10]),
         "{err}"
     );
 

@@ -20,7 +20,7 @@ mod single;
 #[cfg(test)]
 pub(crate) mod tests;
 
-pub(crate) use measure::{log_manipulability, manipulability};
+pub(crate) use measure::{jacobian_column, log_manipulability, manipulability};
 pub use single::Single;
 pub(crate) use single::{single, single_into};
 

@@ -1,0 +1,94 @@
+"""What the solving functions return: the status codes and the result types."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from .angles import to_joint_angles
+
+STATUS_SOLVED = 0
+"""Status code: the end effector is on the target."""
+STATUS_CLAMPED = 1
+"""Status code: the target was outside the workspace; its nearest workspace point was solved."""
+STATUS_UNREACHABLE = 2
+"""Status code: the target was outside the workspace; the row is NaN."""
+STATUS_OUTSIDE_LIMITS = 3
+"""Status code: the target is in reach but no pose within the joint limits was found; the row
+holds the least-violating pose found (only with ``limits``)."""
+
+
+class SolveBatchResult(NamedTuple):
+    """Result of :func:`planarik.solve_batch`."""
+
+    link_angles: np.ndarray
+    """(B, n) float64: link angles, radians; NaN rows where unreachable."""
+    status: np.ndarray
+    """(B,) uint8: 0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits."""
+
+
+class PlanBatchResult(NamedTuple):
+    """Result of :func:`planarik.plan_batch`."""
+
+    link_angles: np.ndarray
+    """(B, M, n) float64: link angles along each path, radians."""
+    manipulability: np.ndarray
+    """(B, M) float64: manipulability with respect to the link angles."""
+    status: np.ndarray
+    """(B, M) uint8: 0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits."""
+
+
+class Solution(NamedTuple):
+    """One solved target."""
+
+    link_angles: np.ndarray
+    """(n,) float64: link angles, radians (NaN if unreachable under ``unreachable="nan"``)."""
+    joint_points: np.ndarray
+    """(n + 1, 2) float64: joint points, base first, end effector last."""
+    status: int
+    """0 solved, 1 clamped, 2 unreachable (3, outside the limits, raises instead)."""
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planned path: the configuration at every path point.
+
+    Attributes
+    ----------
+    lengths : (n,) float64
+    path : (M, 2) float64
+        The end-effector points asked for.
+    link_angles : (M, n) float64
+        Link angles at each point, radians; NaN rows where unreachable.
+    joint_points : (M, n + 1, 2) float64
+        Joint points at each point, base first.
+    manipulability : (M,) float64
+        Manipulability with respect to the link angles (the paper's measure).
+    status : (M,) uint8
+        0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits.
+    seeding : str
+        ``"initial"`` or ``"previous"``.
+    """
+
+    lengths: np.ndarray
+    path: np.ndarray
+    link_angles: np.ndarray
+    joint_points: np.ndarray
+    manipulability: np.ndarray
+    status: np.ndarray
+    seeding: str
+
+    @property
+    def joint_angles(self) -> np.ndarray:
+        """(M, n) float64: relative joint angles at each point."""
+        return to_joint_angles(self.link_angles)
+
+    @property
+    def end_effector(self) -> np.ndarray:
+        """(M, 2) float64: where the end effector actually is at each point."""
+        return self.joint_points[:, -1, :]
+
+    def __len__(self) -> int:
+        return len(self.path)

@@ -1,0 +1,172 @@
+//! `planarik.Objective`: a frozen value made and checked by the core once, compared, hashed and
+//! pickled by its fields, and checked against each arm it is used with (the rest pose's length).
+
+use super::convert::{entries, F64Array};
+use crate::kernel::Wrt;
+use crate::{Error, Objective};
+use numpy::PyUntypedArrayMethods;
+use pyo3::basic::CompareOp;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyFloat, PyInt, PyTuple};
+
+/// What to maximise over the exact poses of a target (see `planarik.Objective`).
+#[pyclass(frozen, name = "Objective", module = "planarik")]
+pub(crate) struct PyObjective(pub(crate) Objective);
+
+/// A weight as a float: Python and numpy numbers, not bools or strings.
+fn weight(field: &'static str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let number = !value.is_instance_of::<PyBool>()
+        && (value.is_instance_of::<PyFloat>()
+            || value.is_instance_of::<PyInt>()
+            || value.hasattr("__float__")? && value.hasattr("dtype")?);
+    if !number {
+        let message = format!("expected a number, got {}", value.repr()?);
+        return Err(Error::BadObjective { field, message }.into());
+    }
+    value.extract::<f64>()
+}
+
+/// The rest pose as the package converts arrays (masked arrays refused), one-dimensional.
+fn rest_pose(py: Python<'_>, rest: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let convert = py.import("planarik._convert")?.getattr("as_float_array")?;
+    let array = convert.call1(("objective.rest", rest))?;
+    let array: F64Array<'_> = array.extract()?;
+    if array.ndim() != 1 {
+        let got = crate::layout::format_shape(array.shape());
+        let message = format!("expected shape (n,), got {got}");
+        return Err(Error::BadObjective {
+            field: "rest",
+            message,
+        }
+        .into());
+    }
+    Ok(entries("objective.rest", &array)?.to_vec())
+}
+
+#[pymethods]
+impl PyObjective {
+    #[new]
+    #[pyo3(signature = (
+        manipulability = Some("link"), limit_margin = None, rest = None, rest_weight = None
+    ))]
+    fn new(
+        py: Python<'_>,
+        manipulability: Option<&str>,
+        limit_margin: Option<&Bound<'_, PyAny>>,
+        rest: Option<&Bound<'_, PyAny>>,
+        rest_weight: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let measure = match manipulability {
+            None => None,
+            Some(name) => Some(Wrt::parse(name).map_err(|_| Error::BadObjective {
+                field: "manipulability",
+                message: format!("expected 'link', 'joint' or None, got {name:?}"),
+            })?),
+        };
+        let limit_margin = limit_margin.map_or(Ok(0.0), |v| weight("limit_margin", v))?;
+        let rest_weight = rest_weight.map_or(Ok(0.0), |v| weight("rest_weight", v))?;
+        let rest = rest
+            .filter(|r| !r.is_none())
+            .map(|r| rest_pose(py, r))
+            .transpose()?;
+        let n = rest.as_ref().map_or(0, Vec::len); // checked against each arm when used
+        Ok(Self(Objective::new(
+            n,
+            measure,
+            limit_margin,
+            rest,
+            rest_weight,
+        )?))
+    }
+
+    /// `"link"`, `"joint"` or None.
+    #[getter]
+    fn manipulability(&self) -> Option<&'static str> {
+        self.0.measure.map(|wrt| match wrt {
+            Wrt::Link => "link",
+            Wrt::Joint => "joint",
+        })
+    }
+
+    /// The weight of the distance-to-limits term.
+    #[getter]
+    fn limit_margin(&self) -> f64 {
+        self.0.limit_margin
+    }
+
+    /// The rest pose (link angles), a tuple of floats, or None.
+    #[getter]
+    fn rest<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyTuple>>> {
+        self.0
+            .rest
+            .as_ref()
+            .map(|r| PyTuple::new(py, r))
+            .transpose()
+    }
+
+    /// The weight of the squared distance to the rest pose.
+    #[getter]
+    fn rest_weight(&self) -> f64 {
+        self.0.rest_weight
+    }
+
+    /// The fields as a tuple: what the objective compares, hashes and pickles by.
+    fn _fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let fields = (
+            self.manipulability(),
+            self.limit_margin(),
+            self.rest(py)?,
+            self.rest_weight(),
+        );
+        fields.into_pyobject(py)
+    }
+
+    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
+        let py = other.py();
+        let Ok(other) = other.cast::<PyObjective>() else {
+            return Ok(py.NotImplemented());
+        };
+        let same = self.0 == other.get().0;
+        match op {
+            CompareOp::Eq => Ok(same.into_pyobject(py)?.to_owned().into_any().unbind()),
+            CompareOp::Ne => Ok((!same).into_pyobject(py)?.to_owned().into_any().unbind()),
+            _ => Ok(py.NotImplemented()),
+        }
+    }
+
+    fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+        self._fields(py)?.hash()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let rest = match self.rest(py)? {
+            None => "None".to_string(),
+            Some(rest) => rest.repr()?.to_string(),
+        };
+        let measure = match self.manipulability() {
+            None => "None".to_string(),
+            Some(name) => format!("'{name}'"),
+        };
+        Ok(format!(
+            "Objective(manipulability={measure}, limit_margin={}, rest={rest}, rest_weight={})",
+            float_repr(self.0.limit_margin),
+            float_repr(self.0.rest_weight)
+        ))
+    }
+
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        Ok((slf.get_type().into_any(), slf.get()._fields(py)?))
+    }
+}
+
+/// A float as Python's `repr` prints it (`0.0`, `1.5`).
+fn float_repr(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e16 {
+        format!("{x:.1}")
+    } else {
+        format!("{x}")
+    }
+}

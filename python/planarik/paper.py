@@ -15,9 +15,11 @@ from importlib import resources
 
 import numpy as np
 
+from .angles import to_joint_angles
 from .arm import Plan, PlanarArm
 from .objective import Objective
 from .paths import slope_line
+from .summary import wrap_angle
 
 SEEDINGS = ("initial", "previous")
 """The paper's method (Tables 1-3) and the Sheng et al. 2006 baseline (Tables 4-6)."""
@@ -91,10 +93,8 @@ def optimised_plans(ex: Example, joint_limits: np.ndarray | None = None) -> dict
 
 def largest_joint_step(link_angles: np.ndarray) -> float:
     """Largest ``|delta theta_k|`` between consecutive rows of link angles ``(M, n)``, wrapped."""
-    q = np.asarray(link_angles, dtype=np.float64)
-    theta = np.concatenate([q[:, :1], np.diff(q, axis=1)], axis=1)
-    step = np.diff(theta, axis=0)
-    return float(np.abs(np.pi - np.mod(np.pi - step, 2.0 * np.pi)).max())
+    theta = to_joint_angles(np.asarray(link_angles, dtype=np.float64))
+    return float(np.abs(wrap_angle(np.diff(theta, axis=0))).max())
 
 
 @dataclass(frozen=True)

@@ -38,14 +38,15 @@ CHILD = textwrap.dedent(
         time.sleep(600)  # the SIGINT ends this
 
     def patched(where):
-        if where == "solve":
-            real, calls = planarik.solve_batch, []
+        if where == "solve":  # patched where the batch command looks it up
+            import planarik.commands.batch as batch
+            real, calls = batch.solve_batch, []
             def solve_batch(*args, **kwargs):
                 calls.append(1)
                 if len(calls) == 2:  # the second chunk: the first one is done
                     announce_and_wait()
                 return real(*args, **kwargs)
-            planarik.solve_batch = solve_batch
+            batch.solve_batch = solve_batch
         elif where == "savez":  # half-way through writing the output
             real_savez = np.savez
             def savez(file, *args, **kwargs):

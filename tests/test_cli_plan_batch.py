@@ -11,6 +11,7 @@ import pytest
 from PIL import Image
 
 import planarik
+import planarik.commands.batch as batch_command
 from planarik.cli import main
 
 LENGTHS = "4,3.5,3,2.5,2"
@@ -279,7 +280,7 @@ def test_batch_bad_seeds_exit_2_naming_the_problem(batch_files, capsys, seeds, m
 
 def test_batch_failure_mid_solve_leaves_no_partial_output(batch_files, capsys, monkeypatch):
     folder, _, _ = batch_files
-    real, calls = planarik.solve_batch, []
+    real, calls = batch_command.solve_batch, []
 
     def fail_on_second_chunk(*args, **kwargs):
         calls.append(1)
@@ -287,7 +288,7 @@ def test_batch_failure_mid_solve_leaves_no_partial_output(batch_files, capsys, m
             raise planarik.PlanarikError("solver failed")
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(planarik, "solve_batch", fail_on_second_chunk)
+    monkeypatch.setattr(batch_command, "solve_batch", fail_on_second_chunk)  # where it is looked up
     before = sorted(p.name for p in folder.iterdir())
     assert _batch(folder, "seeds.csv", "targets.npy", "--chunk", "10") == 2
     assert "solver failed" in _error_line(capsys, "batch")

@@ -1,10 +1,11 @@
-"""Argument and file helpers shared by the ``planarik`` subcommands: parse flags, load
-``.npy``/``.npz``/``.csv`` inputs with messages that name the file and the first bad row, and
-turn errors into a one-line message with exit status 2."""
+"""Argument and file helpers shared by the ``planarik`` subcommands: add a subcommand, parse
+flags, load ``.npy``/``.npz``/``.csv`` inputs with messages that name the file and the first bad
+row, and turn errors into a one-line message with exit status 2."""
 
 from __future__ import annotations
 
 import argparse
+import functools
 import itertools
 import re
 import sys
@@ -23,6 +24,14 @@ class InputFileError(PlanarikError, ValueError):
     """A command-line input file is missing, unreadable, or holds the wrong data."""
 
 
+def add_command(subparsers, command, body, **options) -> argparse.ArgumentParser:
+    """Add ``planarik <command>`` to ``subparsers`` (``options`` go to ``add_parser``) and
+    return its parser; the arguments it parses run ``body(args)`` through :func:`guarded`."""
+    parser = subparsers.add_parser(command, **options)
+    parser.set_defaults(func=functools.partial(guarded, command, body))
+    return parser
+
+
 def guarded(command, body, args) -> int:
     """``body(args)``, or exit status 2 with a one-line message for bad input (no traceback)."""
     try:
@@ -36,6 +45,11 @@ def fail(command, exc) -> int:
     message = str(exc) or type(exc).__name__
     print(f"planarik {command}: error: {message}", file=sys.stderr)
     return 2
+
+
+def note(message):
+    """A status line, on stderr: stdout holds a command's result alone (``plan``'s table)."""
+    print(message, file=sys.stderr)
 
 
 def float_list(text):

@@ -14,14 +14,14 @@ import sys
 
 import numpy as np
 
-import planarik
-
 from .._files import open_atomically
+from ..arm import PlanarArm
+from ..batch import STATUS_UNREACHABLE, manipulability, solve_batch
 from ._common import (
     InputFileError,
+    add_command,
     check_finite,
     float_list,
-    guarded,
     load_array,
     output_path,
     positive_int,
@@ -32,8 +32,10 @@ DEFAULT_CHUNK = 100_000
 
 def register(subparsers) -> argparse.ArgumentParser:
     """Add the ``batch`` subcommand to ``subparsers``."""
-    p = subparsers.add_parser(
+    p = add_command(
+        subparsers,
         "batch",
+        _run,
         help="solve many targets from .npy/.npz/.csv files",
         description=(
             "Solve B targets with the geometric sweep, one seed for all or one per target, "
@@ -60,17 +62,12 @@ def register(subparsers) -> argparse.ArgumentParser:
         default=DEFAULT_CHUNK,
         help=f"targets per call to the solver (default {DEFAULT_CHUNK})",
     )
-    p.set_defaults(func=run)
     return p
 
 
-def run(args) -> int:
-    """Run ``planarik batch``; 0 on success, 2 with a one-line message on bad input."""
-    return guarded("batch", _run, args)
-
-
 def _run(args) -> int:
-    arm = planarik.PlanarArm(args.lengths)
+    """Run ``planarik batch``: check the output name, read and check the inputs, solve, write."""
+    arm = PlanarArm(args.lengths)
     out = output_path(args.out, (".npz",))
     targets = load_array(args.targets, "targets", key="targets")
     seeds = load_array(args.seeds, "seeds", key="seeds")
@@ -99,7 +96,7 @@ def _solve_in_chunks(arm, seeds, targets, args):
         for lo in range(0, b, args.chunk):
             hi = min(lo + args.chunk, b)
             s = seeds if seeds.ndim == 1 else seeds[lo:hi]
-            res = planarik.solve_batch(
+            res = solve_batch(
                 arm.lengths,
                 np.ascontiguousarray(s, dtype=np.float64),
                 np.ascontiguousarray(targets[lo:hi], dtype=np.float64),
@@ -107,10 +104,10 @@ def _solve_in_chunks(arm, seeds, targets, args):
                 threads=args.threads,
             )
             link_angles[lo:hi], status[lo:hi] = res.link_angles, res.status
-            ok = res.status != planarik.STATUS_UNREACHABLE
+            ok = res.status != STATUS_UNREACHABLE
             if ok.any():
                 q = np.asarray(res.link_angles)[ok]
-                manip[lo:hi][ok] = planarik.manipulability(arm.lengths, q, wrt="link")
+                manip[lo:hi][ok] = manipulability(arm.lengths, q, wrt="link")
             bar.update(hi - lo)
     return {
         "link_angles": link_angles,

@@ -12,14 +12,17 @@ import numpy as np
 from .. import paper
 from .._files import check_folder
 from ..arm import Plan
-from ._common import InputFileError, guarded
+from ..summary import wrap_angle
+from ._common import InputFileError, add_command
 
 ROW_LABELS = ("start",) + tuple(f"point {i}" for i in range(2, 11)) + ("target",)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
+    parser = add_command(
+        subparsers,
         "paper",
+        _run,
         help="reproduce the paper's 5-link example: Tables 1-6 and Figs. 11-16",
         description=(
             "Plans the paper's 5-link example with both seedings, prints Tables 1-6 with each "
@@ -32,11 +35,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=Path("paper-figures"),
         help="folder for the PNG figures (a folder this run makes is removed again on Ctrl-C)",
     )
-    parser.set_defaults(func=run)
-
-
-def run(args: argparse.Namespace) -> int:
-    return guarded("paper", _run, args)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -174,7 +172,7 @@ def _optimised_table(ex: paper.Example, plans: dict[str, Plan], data: dict) -> s
         for k in optimised
     )
     widest = max(
-        float(np.degrees(np.abs(_wrapped(p.joint_angles[:, 1:])).max())) for p in bounded.values()
+        float(np.degrees(np.abs(wrap_angle(p.joint_angles[:, 1:])).max())) for p in bounded.values()
     )
     solved = all(bool((p.status == 0).all()) for p in bounded.values())
     lines.append(
@@ -189,10 +187,6 @@ def _optimised_table(ex: paper.Example, plans: dict[str, Plan], data: dict) -> s
         else f"  manipulability up to {worst:.4f} from the columns above."
     )
     return "\n".join(lines)
-
-
-def _wrapped(theta: np.ndarray) -> np.ndarray:
-    return np.pi - np.mod(np.pi - theta, 2.0 * np.pi)
 
 
 def _groups(table: paper.TableComparison):

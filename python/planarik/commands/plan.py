@@ -6,51 +6,46 @@ be redirected on its own), and optionally writes a figure, an animation and the 
 ``previous+joint``, ``initial+limits``, ...: the redundancy resolution of docs/redundancy.md). With
 ``--max-velocity`` and ``--max-acceleration`` it also times each plan (``planarik.retime``),
 prints the durations, writes the timed trajectories (``--trajectory``) and animates the motion at
-real time.
+real time. The files are written by :mod:`planarik.commands.export`.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
-import io
-import json
 import math
-import sys
-from dataclasses import asdict
-from pathlib import Path
 
 import numpy as np
 
-import planarik
-
 from .. import paths
-from .._files import open_atomically
-from ..compare import compare, seeding_label
+from ..arm import PlanarArm
+from ..batch import STATUS_UNREACHABLE
+from ..compare import compare
 from ..errors import InvalidInputError, PlanarikError
 from ..objective import Objective
+from ..seeding import default_seedings
 from ._common import (
     InputFileError,
+    add_command,
     check_finite,
     float_list,
-    guarded,
     load_array,
-    output_path,
+    note,
     positive_int,
 )
+from .export import check_outputs, write_outputs
 
 DEFAULT_STEPS = 10
 DEFAULT_FPS = 10.0
-OUT_SUFFIXES = (".csv", ".json", ".npz")
-FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
 OBJECTIVES = {"manipulability": "link", "joint-manipulability": "joint", "none": None}
 MAX_STARTS = 1024
 
 
 def register(subparsers) -> argparse.ArgumentParser:
     """Add the ``plan`` subcommand to ``subparsers``."""
-    p = subparsers.add_parser(
+    p = add_command(
+        subparsers,
         "plan",
+        _run,
         help="plan a path and compare the seedings",
         description=(
             "Plan an end-effector path from an initial configuration with the 'initial' seeding "
@@ -135,19 +130,15 @@ def register(subparsers) -> argparse.ArgumentParser:
         metavar="N",
         help=f"animation frames per second (default {DEFAULT_FPS:g}; timed: real time)",
     )
-    p.set_defaults(func=run)
     return p
 
 
-def run(args) -> int:
-    """Run ``planarik plan``; 0 on success, 2 with a one-line message on bad input."""
-    return guarded("plan", _run, args)
-
-
 def _run(args) -> int:
+    """Run ``planarik plan``: read and check every flag and output name, plan, print the table,
+    time the plans if asked, and hand the results to the writers."""
     if (args.slope is None) != (args.target_x is None):
         raise InvalidInputError("--slope and --target-x go together")
-    arm = planarik.PlanarArm(args.lengths)
+    arm = PlanarArm(args.lengths)
     flag, q0 = ("--q0-deg", args.q0_deg) if args.q0_deg is not None else ("--q0", args.q0)
     if len(q0) != arm.n:
         raise InvalidInputError(f"{flag}: expected {arm.n} angles (one per link), got {len(q0)}")
@@ -156,14 +147,16 @@ def _run(args) -> int:
     if args.fps is not None and not (math.isfinite(args.fps) and args.fps > 0):
         raise InvalidInputError(f"--fps: expected a finite number > 0, got {args.fps:g}")
     objective, joint_limits, starts = _redundancy(args, arm.n)
-    limits = _time_limits(args, arm.n)
-    outputs = _check_outputs(args)
+    time_limits = _time_limits(args, arm.n)
+    seedings = _seedings(args.seeding, objective, joint_limits)
+    labels = [s.label for s in seedings]
+    outputs = check_outputs(args.out, args.trajectory, args.plot, args.animate, labels)
     path = _build_path(args, start)
     comparison = compare(
         arm,
         q0,
         path,
-        _seedings(args),
+        seedings,
         args.loops,
         unreachable=args.unreachable,
         objective=objective,
@@ -171,44 +164,16 @@ def _run(args) -> int:
         starts=starts,
     )
     print(comparison.to_markdown())
-    timed = _retimed(comparison, limits, args.dt) if limits is not None else None
-    if timed is not None and args.trajectory:
-        with open_atomically(outputs["trajectory"]) as handle:
-            _write_trajectories(timed, limits, outputs["trajectory"], handle)
-        _note(f"wrote {args.trajectory}")
-    if args.out:
-        with open_atomically(outputs["out"]) as handle:
-            _write_plans(comparison, outputs["out"], handle)
-        _note(f"wrote {args.out}")
-    if args.plot:
-        _write_figure(comparison, outputs["plot"])
-        _note(f"wrote {args.plot}")
-    if args.animate:
-        from ..plot import animate
-
-        for seeding, target in _animation_files(outputs["animate"], _seedings(args)).items():
-            fps = DEFAULT_FPS if args.fps is None else args.fps
-            if timed is None:
-                animate(comparison.plans[seeding], target, fps=fps)
-            else:  # one frame every 1 / fps seconds of the motion: plays at real time
-                animate(
-                    _real_time_frames(arm, comparison.plans[seeding], timed[seeding], fps),
-                    target,
-                    fps=fps,
-                )
-            _note(f"wrote {target}")
+    timed = None if time_limits is None else _retimed(comparison, time_limits, args.dt)
+    fps = DEFAULT_FPS if args.fps is None else args.fps
+    write_outputs(outputs, comparison, arm, fps, timed, time_limits)
     return 0
 
 
-def _seedings(args):
-    """The seedings to compare: the plain ones of --seeding, then the same optimised."""
-    base = ("initial", "previous") if args.seeding == "both" else (args.seeding,)
-    if args.objective is None and args.limits_deg is None:
-        return base
-    measure = OBJECTIVES[args.objective] if args.objective else None
-    objective = None if measure is None else Objective(measure)
-    optimised = tuple(seeding_label(s, objective, limits=True) for s in base)
-    return (*base, *optimised)
+def _seedings(choice, objective, limits):
+    """The seedings to compare: those ``compare`` makes by default for the objective and limits
+    (the plain ones, then the same optimised), of the --seeding chosen."""
+    return tuple(s for s in default_seedings(objective, limits) if choice in ("both", s.start))
 
 
 def _redundancy(args, n):
@@ -293,45 +258,6 @@ def _build_path(args, start):
     return paths.polyline(points, steps=args.steps)
 
 
-def _check_outputs(args):
-    """Check every output name before any work, so a typo costs nothing."""
-    outputs = {}
-    if args.out:
-        outputs["out"] = output_path(args.out, OUT_SUFFIXES)
-    if args.trajectory:
-        outputs["trajectory"] = output_path(args.trajectory, OUT_SUFFIXES, "--trajectory")
-    if args.plot:
-        outputs["plot"] = output_path(args.plot, FIGURE_SUFFIXES, "--plot")
-    if args.animate:
-        outputs["animate"] = output_path(args.animate, (".gif", ".mp4"), "--animate")
-        for target in _animation_files(outputs["animate"], _seedings(args)).values():
-            output_path(target, (".gif", ".mp4"), "--animate")  # one file per seeding
-        if outputs["animate"].suffix.lower() == ".mp4":
-            from matplotlib import animation
-
-            if not animation.writers.is_available("ffmpeg"):
-                raise PlanarikError("--animate .mp4 needs ffmpeg on PATH; write a .gif instead")
-    return outputs
-
-
-def _animation_files(target, seedings):
-    if len(seedings) == 1:
-        return {seedings[0]: target}
-    return {s: target.with_name(f"{target.stem}_{s}{target.suffix}") for s in seedings}
-
-
-def _write_figure(comparison, target):
-    import matplotlib.pyplot as plt
-
-    from ..plot import plot_comparison, save
-
-    fig = plot_comparison(comparison)
-    try:
-        save(fig, target)
-    finally:
-        plt.close(fig)  # a command line run shows nothing; free the figure
-
-
 # --- time laws ----------------------------------------------------------------------------------
 
 
@@ -379,7 +305,7 @@ def _retimed(comparison, limits, dt):
 
     timed = {}
     for seeding, plan in comparison.plans.items():
-        bad = np.flatnonzero(plan.status == planarik.STATUS_UNREACHABLE)
+        bad = np.flatnonzero(plan.status == STATUS_UNREACHABLE)
         if bad.size:
             raise InvalidInputError(
                 f"--max-velocity/--max-acceleration: the {seeding!r} plan has {bad.size} "
@@ -388,154 +314,10 @@ def _retimed(comparison, limits, dt):
             )
         timed[seeding] = retime(plan, max_velocity=limits[0], max_acceleration=limits[1], dt=dt)
         trajectory = timed[seeding]
-        _note(
+        note(
             f"{seeding}: timed motion {trajectory.duration:.4g} s, {len(trajectory.times)} samples"
         )
     return timed
-
-
-def _real_time_frames(arm, plan, trajectory, fps):
-    """The plan's arm at every 1 / fps seconds of its motion (and at its end), as a Plan."""
-    times = np.append(np.arange(0.0, trajectory.duration, 1.0 / fps), trajectory.duration)
-    theta, _, _ = trajectory.at(times)
-    q = planarik.to_link_angles(theta)
-    points = arm.fk(q)
-    m = planarik.manipulability(arm.lengths, q)
-    status = np.zeros(len(times), dtype=np.uint8)
-    return planarik.Plan(arm.lengths, points[:, -1, :], q, points, m, status, plan.seeding)
-
-
-def _write_trajectories(timed, limits, target, handle):
-    """The timed trajectories, in the format of ``target``'s suffix (any case)."""
-    suffix = Path(target).suffix.lower()
-    if suffix == ".npz":
-        arrays = {"max_velocity": limits[0], "max_acceleration": limits[1]}
-        for s, traj in timed.items():
-            for field in ("times", "joint_angles", "joint_velocities", "joint_accelerations"):
-                arrays[f"{s}_{field}"] = getattr(traj, field)
-            arrays[f"{s}_waypoints"] = traj.waypoints
-        np.savez(handle, **arrays)
-    elif suffix == ".json":
-        data = {
-            "max_velocity": limits[0].tolist(),
-            "max_acceleration": limits[1].tolist(),
-            "trajectories": {
-                s: {
-                    "duration": traj.duration,
-                    "times": traj.times.tolist(),
-                    "joint_angles": traj.joint_angles.tolist(),
-                    "joint_velocities": traj.joint_velocities.tolist(),
-                    "joint_accelerations": traj.joint_accelerations.tolist(),
-                    "waypoints": traj.waypoints.tolist(),
-                }
-                for s, traj in timed.items()
-            },
-        }
-        handle.write(json.dumps(data, indent=1, allow_nan=False).encode("utf-8"))
-    else:
-        handle.write(_trajectory_csv(timed).encode("utf-8"))
-
-
-def _trajectory_csv(timed):
-    n = next(iter(timed.values())).joint_angles.shape[1]
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    columns = [f"{name}{i + 1}" for name in ("theta", "omega", "alpha") for i in range(n)]
-    writer.writerow(["seeding", "t", "point", *columns])
-    for s, traj in timed.items():
-        point = np.full(len(traj.times), -1)
-        point[traj.waypoints[::-1]] = np.arange(len(traj.waypoints))[::-1]  # first of equal ones
-        rows = zip(
-            traj.times, point, traj.joint_angles, traj.joint_velocities, traj.joint_accelerations
-        )
-        for t, k, theta, omega, alpha in rows:
-            numbers = [repr(float(v)) for v in (*theta, *omega, *alpha)]
-            writer.writerow([s, repr(float(t)), "" if k < 0 else int(k), *numbers])
-    return buf.getvalue()
-
-
-# --- --out formats ------------------------------------------------------------------------------
-
-
-def _write_plans(comparison, target, handle):
-    """Write the plans to the open binary file ``handle``, in the format of ``target``'s suffix
-    (any case)."""
-    suffix = Path(target).suffix.lower()
-    if suffix == ".npz":
-        np.savez(handle, **_plan_arrays(comparison))
-    elif suffix == ".json":
-        text = json.dumps(_plan_json(comparison), indent=1, allow_nan=False)
-        handle.write(text.encode("utf-8"))
-    else:
-        handle.write(_plan_csv(comparison).encode("utf-8"))
-
-
-def _plan_arrays(comparison):
-    arrays = {"lengths": comparison.lengths, "q0": comparison.q0, "path": comparison.path}
-    if comparison.limits is not None:
-        arrays["limits"] = comparison.limits
-    for s, plan in comparison.plans.items():
-        arrays[f"{s}_link_angles"] = plan.link_angles
-        arrays[f"{s}_joint_angles"] = plan.joint_angles
-        arrays[f"{s}_joint_points"] = plan.joint_points
-        arrays[f"{s}_manipulability"] = plan.manipulability
-        arrays[f"{s}_status"] = plan.status
-    return arrays
-
-
-def _plan_json(comparison):
-    plans = {
-        s: {
-            "link_angles": _nan_to_none(plan.link_angles),
-            "joint_angles": _nan_to_none(plan.joint_angles),
-            "manipulability": _nan_to_none(plan.manipulability),
-            "status": np.asarray(plan.status).tolist(),
-        }
-        for s, plan in comparison.plans.items()
-    }
-    summary = {s: _nan_to_none(asdict(row)) for s, row in comparison.summary.items()}
-    data = {
-        "lengths": comparison.lengths.tolist(),
-        "q0": comparison.q0.tolist(),
-        "path": comparison.path.tolist(),
-        "closed": comparison.closed,
-        "loops": comparison.loops,
-        "plans": plans,
-        "summary": summary,
-    }
-    if comparison.limits is not None:
-        # JSON has no infinity: a free side is null.
-        data["limits"] = [
-            [float(v) if math.isfinite(v) else None for v in row] for row in comparison.limits
-        ]
-    return data
-
-
-def _plan_csv(comparison):
-    n = comparison.lengths.size
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    angles = [f"q{i + 1}" for i in range(n)] + [f"theta{i + 1}" for i in range(n)]
-    writer.writerow(["seeding", "index", "x", "y", "status", "manipulability", *angles])
-    for s, plan in comparison.plans.items():
-        rows = zip(plan.path, plan.status, plan.manipulability, plan.link_angles, plan.joint_angles)
-        for i, (point, status, m, q, theta) in enumerate(rows):
-            numbers = [repr(float(v)) for v in (*point, m, *q, *theta)]
-            writer.writerow([s, i, *numbers[:2], int(status), *numbers[2:]])
-    return buf.getvalue()
-
-
-def _nan_to_none(value):
-    """JSON has no NaN: turn NaN into null inside nested lists, dicts and arrays."""
-    if isinstance(value, np.ndarray):
-        value = value.tolist()
-    if isinstance(value, dict):
-        return {k: _nan_to_none(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_nan_to_none(v) for v in value]
-    if isinstance(value, float) and math.isnan(value):
-        return None
-    return value
 
 
 def _numbers(count):
@@ -546,7 +328,3 @@ def _numbers(count):
         return values
 
     return parse
-
-
-def _note(message):
-    print(message, file=sys.stderr)

@@ -155,7 +155,7 @@ def compare(
     limits = getattr(limited_arm, "limits", None)
     # The core checks the options (the objective against these lengths) before any plan: asked
     # with an empty batch, it does no work.
-    checker = planarik.PlanarArm(lengths, limits=limits)
+    checker = PlanarArm(lengths, limits=limits)
     checker.solve_batch(
         np.zeros(lengths.size), np.empty((0, 2)), objective=objective, starts=starts
     )

@@ -8,8 +8,9 @@ from pathlib import Path
 import pytest
 
 # The helpers live beside the benchmarks, which are not a package; make them importable
-# whatever pytest's import mode. The NumPy and pure-Python references are the tests' oracle,
-# tests/reference.py (not part of the installed package): put tests/ on the path after benches/.
+# whatever pytest's import mode. The NumPy peer is the tests' oracle, tests/reference.py (not
+# part of the installed package): put tests/ on the path after benches/. The dependency is one
+# way: the tests never import from benches/.
 HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))
 if str(HERE.parent / "tests") not in sys.path:
@@ -26,7 +27,7 @@ def pk():
 
 @pytest.fixture(scope="session")
 def ref(pk):
-    """``tests/reference.py``: the NumPy and pure-Python references."""
+    """``tests/reference.py``: the NumPy reference."""
     return pytest.importorskip("reference", reason="tests/reference.py is not beside benches/")
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from cases import FULL, label, measure, tag
+from numba_sweep import sweep_python
 
 SINGLE_IMPLS = ["planarik-arm", "planarik-batch", "numpy", "python"]
 MANIP_SIZES = [(5, 10**5 if FULL else 10**3), (100, 10**5 if FULL else 10**3)]
@@ -35,11 +36,10 @@ def test_single_target(benchmark, request, impl):
         def run():
             return ref.sweep_numpy(lengths, q0, target[None])
     else:
-        ref = request.getfixturevalue("ref")
         seed, point = q0.tolist(), target.tolist()
 
         def run():
-            return ref.sweep_python(lengths, seed, point)
+            return sweep_python(lengths, seed, point)
 
     tag(benchmark, "single target n=5", impl, 1, kind="single", n=5, B=1, points=1)
     result = benchmark(run)

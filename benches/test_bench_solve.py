@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from cases import FULL, SMOKE_WORK, label, measure, solve_case, tag, too_big
+from numba_sweep import sweep_python
 
 LINKS = (5, 20, 100, 1000)
 BATCHES = (10**3, 10**5, 10**6) if FULL else (10**3, 10**4)
@@ -26,9 +27,9 @@ CASES = [
 SHARED = (5, 10**6 if FULL else 10**4)
 
 
-def _python_loop(ref, lengths, seeds, targets):
+def _python_loop(lengths, seeds, targets):
     """The pure-Python per-target loop, collected into arrays like the others."""
-    rows = [ref.sweep_python(lengths, s, t) for s, t in zip(seeds.tolist(), targets.tolist())]
+    rows = [sweep_python(lengths, s, t) for s, t in zip(seeds.tolist(), targets.tolist())]
     return np.array([q for q, _ in rows]), np.array([st for _, st in rows], dtype=np.uint8)
 
 
@@ -45,10 +46,10 @@ def _solver(request, impl, threads, lengths, seeds, targets):
     if impl == "numba":
         nb = request.getfixturevalue("nb")
         return lambda: nb(lengths, seeds, targets, unreachable="nan", threads=threads)
-    ref = request.getfixturevalue("ref")
     if impl == "numpy":
+        ref = request.getfixturevalue("ref")
         return lambda: ref.sweep_numpy(lengths, seeds, targets, unreachable="nan")
-    return lambda: _python_loop(ref, lengths, seeds, targets)
+    return lambda: _python_loop(lengths, seeds, targets)
 
 
 @pytest.mark.parametrize(

@@ -1,17 +1,16 @@
-"""Independent references for the geometric sweep (docs/method.md): a test oracle, not API.
+"""An independent reference for the geometric sweep (docs/method.md): a test oracle, not API.
 
-Two implementations that share no code with the Rust core: a NumPy one vectorised over targets
-(a Python loop over links, arrays of shape ``(b,)`` inside) and a plain per-target loop using
-``math`` only. Tests check the core against them and benchmarks measure the core beside them.
+A NumPy implementation vectorised over targets (a Python loop over links, arrays of shape ``(b,)``
+inside) that shares no code with the Rust core: ``tests/test_parity.py`` checks the core against
+it. It is also a speed peer of the core in the benchmarks, which import it from here (benches
+depend on tests, never the other way round); the benchmarks' scalar peers, Numba and the plain
+interpreter loop, are ``benches/numba_sweep.py``. The other oracle of the sweep,
+``tests/mpmath_sweep.py``, is written at 50 digits from the method's description.
 
-Both evaluate the same formulas in the same order. They differ only in ``math.hypot``
-(correctly rounded) against ``np.hypot`` (libm, like Rust's ``f64::hypot``) and in the last bit of
-``atan2``. Once a joint is put on a reach circle the remaining joints follow by tangent circle
-intersections, where ``h = sqrt((r - a)(r + a))`` turns a one-ulp difference into ~1e-8: on such
-rows (~0.5% of uniform reachable targets, every clamped one) the two agree to ~1e-6 rad, on all
-others to ~1e-15. Any implementation with other roundings (the Rust core's included) differs
-from these references the same way. Set :data:`_hypot` to a libm hypot to make
-:func:`sweep_python` follow ``sweep_numpy`` exactly.
+It rounds differently from the core (libm ``hypot`` against ``sqrt(x^2 + y^2)``, glibc ``atan2``
+against the core's). Once a joint is put on a reach circle the remaining joints follow by tangent
+circle intersections, where ``h = sqrt((r - a)(r + a))`` turns a one-ulp difference into ~1e-8:
+on such rows the two agree to ~1e-9 rad, on all others to ~1e-12 (``tests/test_parity.py``).
 
 This module lives beside the tests and is not part of the installed package: ``tests/conftest.py``
 and ``benches/conftest.py`` put ``tests/`` on ``sys.path``, so both import it as ``reference``.
@@ -22,17 +21,13 @@ Conventions: link angles ``q`` (absolute, from the x-axis), joint points
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-__all__ = ["annuli", "manipulability_numpy", "plan_numpy", "sweep_numpy", "sweep_python"]
+__all__ = ["annuli", "manipulability_numpy", "plan_numpy", "sweep_numpy"]
 
 SOLVED, CLAMPED, UNREACHABLE = 0, 1, 2
 #: Targets this far (relative to R_n) outside the annulus still count as reachable.
 REACH_TOL = 1e-12
-#: The scalar hypot of :func:`sweep_python` (tests swap in NumPy's to compare bit for bit).
-_hypot = math.hypot
 #: Rows per NumPy chunk are chosen so one chunk's joint arrays stay cache-sized.
 _CHUNK_ELEMS = 1 << 18
 
@@ -250,116 +245,6 @@ def sweep_numpy(lengths, seeds, targets, unreachable="nan", *, inner_check=True)
         status[sl] = st
     link_angles[status == UNREACHABLE] = np.nan
     return link_angles, status
-
-
-def _intersect_py(r1, cx, cy, r2, ox, oy):
-    """Scalar twin of :func:`_intersect`, same operations in the same order."""
-    d = _hypot(cx, cy)
-    if d == 0:
-        return _along_py(r1, ox, oy)
-    a = (d * d + r1 * r1 - r2 * r2) / (2.0 * d)
-    h = math.sqrt(max((r1 - a) * (r1 + a), 0.0))
-    ux, uy = cx / d, cy / d
-    px, py = a * ux - h * uy, a * uy + h * ux
-    mx, my = a * ux + h * uy, a * uy - h * ux
-    dp = (px - ox) * (px - ox) + (py - oy) * (py - oy)
-    dm = (mx - ox) * (mx - ox) + (my - oy) * (my - oy)
-    return (px, py) if dp <= dm else (mx, my)
-
-
-def _along_py(radius, dx, dy):
-    """The point at ``radius`` in direction ``(dx, dy)``, or on +x if that direction is 0."""
-    norm = _hypot(dx, dy)
-    if norm == 0:
-        return radius * 1.0, 0.0
-    return radius * (dx / norm), radius * (dy / norm)
-
-
-def sweep_python(lengths, seed, target, unreachable="nan"):
-    """Solve one target with the geometric sweep: a plain loop using ``math`` only.
-
-    Parameters
-    ----------
-    lengths : (n,) sequence of float
-    seed : (n,) sequence of float
-        Seed link angles.
-    target : (2,) sequence of float
-    unreachable : {"nan", "clamp"}
-
-    Returns
-    -------
-    link_angles : list of n floats
-        NaN for an unreachable target under ``"nan"``.
-    status : int
-        0 solved, 1 clamped, 2 unreachable.
-    """
-    hypot = _hypot
-    lengths = [float(v) for v in _lengths(lengths)]
-    clamp = _policy(unreachable) == "clamp"
-    n = len(lengths)
-    seed = [float(v) for v in seed]
-    if len(seed) != n:
-        raise ValueError(f"seed: expected shape ({n},), got ({len(seed)},)")
-    outer, inner, total, longest = [], [], 0.0, 0.0
-    for length in lengths:
-        total, longest = total + length, max(longest, length)
-        outer.append(total)
-        inner.append(max(0.0, 2.0 * longest - total))
-    ox, oy = [0.0], [0.0]
-    for length, angle in zip(lengths, seed):
-        ox.append(ox[-1] + length * math.cos(angle))
-        oy.append(oy[-1] + length * math.sin(angle))
-    cx, cy = float(target[0]), float(target[1])
-    rho = hypot(cx, cy)
-    tol = REACH_TOL * outer[-1]
-    far, near = rho > outer[-1] + tol, rho < inner[-1] - tol
-    status, goal_rho = SOLVED, rho
-    if far or near:
-        if not clamp:
-            return [math.nan] * n, UNREACHABLE
-        status, bound = CLAMPED, outer[-1] if far else inner[-1]
-        goal_rho = bound
-        if rho > 0:
-            scale = bound / rho
-            cx, cy = cx * scale, cy * scale
-        else:
-            cx, cy = _along_py(bound, ox[n], oy[n])
-    out = [0.0] * n
-    if _fold_py(out, lengths, n, cx, cy, outer[-1], inner[-1], goal_rho):
-        return out, status
-    for k in range(n - 1, 1, -1):
-        step = lengths[k]
-        dx, dy = ox[k] - cx, oy[k] - cy
-        dist = hypot(dx, dy)
-        if dist == 0:
-            dx, dy = ox[k] - ox[k + 1], oy[k] - oy[k + 1]
-            dist = hypot(dx, dy)
-        nx, ny = cx + step * (dx / dist), cy + step * (dy / dist)
-        rho = hypot(nx, ny)
-        if rho > outer[k - 1] or rho < inner[k - 1]:
-            radius = outer[k - 1] if rho > outer[k - 1] else inner[k - 1]
-            nx, ny = _intersect_py(radius, cx, cy, step, ox[k], oy[k])
-        out[k] = math.atan2(cy - ny, cx - nx)
-        if _fold_py(out, lengths, k, nx, ny, outer[k - 1], inner[k - 1], rho):
-            return out, status
-        cx, cy = nx, ny
-    x1, y1 = _intersect_py(lengths[0], cx, cy, lengths[1], ox[1], oy[1])
-    out[1] = math.atan2(cy - y1, cx - x1)
-    out[0] = math.atan2(y1, x1)
-    return out, status
-
-
-def _fold_py(out, lengths, k, x, y, outer, inner, rho):
-    """Scalar twin of :func:`_fold` (``rho``: the distance that decided the placement): whether
-    joint ``k`` was put on a reach circle, with ``out`` then filled."""
-    if rho >= outer:
-        out[:k] = [math.atan2(y, x)] * k
-        return True
-    if inner > 0 and rho <= inner:
-        longest = max(range(k), key=lambda j: (lengths[j], -j))
-        out[:k] = [math.atan2(y, x) if j == longest else math.atan2(-y, -x) for j in range(k)]
-        return True
-    return False
 
 
 def manipulability_numpy(lengths, q, wrt="link"):

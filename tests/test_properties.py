@@ -278,3 +278,26 @@ def test_a_target_on_the_inner_boundary_solves(data):
         solution = arm.solve(target, seed)
         assert solution.status == planarik.STATUS_SOLVED
         assert_exact(lengths, solution.link_angles, target)
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e-6, 1e6])
+def test_the_boundary_tolerance_is_1e_12_of_the_reach_on_both_circles(scale):
+    """docs/method.md 3.1: outside the annulus by up to ``1e-12 x R_n`` is reachable (status 0),
+    further is not; relative to ``R_n`` (8 here), also at the hole's edge ``r_n = 2``. Half and
+    twice the tolerance stay clear of the rounding of ``|t|`` (a few ulps, ~1e-16 relative)."""
+    lengths = np.array([5.0, 1.0, 1.0, 1.0]) * scale
+    inner, outer = annulus(lengths)
+    band = 1e-12 * outer
+    cases = [
+        (outer + 0.5 * band, planarik.STATUS_SOLVED),
+        (outer + 2.0 * band, planarik.STATUS_UNREACHABLE),
+        (inner - 0.5 * band, planarik.STATUS_SOLVED),
+        (inner - 2.0 * band, planarik.STATUS_UNREACHABLE),
+    ]
+    angle = 0.7
+    targets = np.array([point(radius, angle) for radius, _ in cases])
+    q, status = planarik.solve_batch(lengths, np.zeros(4), targets)
+    assert status.tolist() == [expected for _, expected in cases]
+    # A solved one is moved radially onto its circle (by at most the band) and solved there.
+    assert_exact(lengths, q[0], point(outer, angle))
+    assert_exact(lengths, q[2], point(inner, angle))

@@ -1,32 +1,44 @@
-"""Every SIMD path the CPU can run gives bitwise the same results, at every thread count.
+"""Every SIMD path gives bitwise the same results, at every thread count.
 
-``planarik.simd_paths()`` lists the paths this CPU can run ("avx512", "avx2", "portable");
-``PLANARIK_SIMD=<path>`` set before the import forces one. For each path a child process (this
-file run as a script) solves the same inputs with ``solve_batch`` (one seed per row and one for
+``planarik.simd_paths()`` lists the paths this CPU can run; ``planarik._core.set_simd_path``
+makes every later call use one. Each of "avx512" (8 lanes), "avx2" and "portable" (4 lanes) is a
+test case of its own: a path this CPU cannot run is skipped by name ("this CPU cannot run
+avx512"), so ``pytest -ra`` says what was not checked, and the list of runnable paths is itself
+checked against the CPU's flags in ``/proc/cpuinfo``, so a path is never skipped on a CPU that has
+it. On each path the same inputs are solved with ``solve_batch`` (one seed per row and one for
 all, policies "nan" and "clamp"), ``plan_batch`` (both seedings, shared and per-path ``q0``),
 ``manipulability`` (both ``wrt``) and ``forward_kinematics``, on arms of 2, 3, 5 and 17 links with
 and without a dominant link, with targets inside, on and outside the workspace: the origin,
-subnormal targets, points exactly on the reach circles (and on the axes). Each child saves its
-``threads=1`` arrays with ``np.save`` and compares its ``threads=2`` arrays to them byte for byte;
-the test then compares the saved arrays of every path byte for byte (NaN payloads and the sign of
-zero included).
+subnormal targets, points exactly on the reach circles (and on the axes). The arrays are compared
+byte for byte (NaN payloads and the sign of zero included): ``threads=1`` against ``threads=2``
+on every path, and every wide path against the portable one.
 """
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import planarik
+from planarik import _core
 
 KNOWN_PATHS = ("avx512", "avx2", "portable")
-ROOT = Path(__file__).resolve().parent.parent
+WIDE_PATHS = ("avx512", "avx2")
+#: The x86-64 features each wide path's detection asks for (``pulp::x86::V3`` and ``V4``), by
+#: their names in ``/proc/cpuinfo`` (which calls SSE3 "pni" and LZCNT "abm").
+_V3_FLAGS = {"sse", "sse2", "fxsr", "pni", "ssse3", "sse4_1", "sse4_2", "popcnt", "avx", "avx2"}
+_V3_FLAGS |= {"bmi1", "bmi2", "fma", "abm"}
+REQUIRED_FLAGS = {
+    "avx2": _V3_FLAGS,
+    "avx512": _V3_FLAGS | {"avx512f", "avx512bw", "avx512cd", "avx512dq", "avx512vl"},
+}
 
 ARMS = {
     "n2": [1.0, 0.7],
@@ -145,86 +157,82 @@ def describe_difference(name: str, a: np.ndarray, b: np.ndarray) -> str:
     )
 
 
-def child_main(inputs_file: str, out_dir: str) -> None:
-    """Run in a child with ``PLANARIK_SIMD`` set: save the threads=1 results, compare threads=2."""
-    out = Path(out_dir)
-    out.mkdir(parents=True)
-    with np.load(inputs_file) as data:
-        inputs = {key: data[key] for key in data.files}
-    names, thread_mismatches = [], []
-    for name, array in run_cases(inputs, threads=1):
-        np.save(out / f"{name}.npy", array)
-        names.append(name)
-    for name, array in run_cases(inputs, threads=2):
-        saved = np.load(out / f"{name}.npy")
-        if not same_bits(saved, array):
-            thread_mismatches.append(describe_difference(name, saved, array))
-    report = {
-        "forced": os.environ.get("PLANARIK_SIMD"),
-        "simd_path": planarik.simd_path(),
-        "simd_paths": list(planarik.simd_paths()),
-        "names": names,
-        "thread_mismatches": thread_mismatches,
-    }
-    (out / "report.json").write_text(json.dumps(report))
+def skip_unless_runnable(path: str) -> None:
+    if path not in planarik.simd_paths():
+        pytest.skip(f"this CPU cannot run {path}")
 
 
-def run_child(path: str, inputs_file: Path, out_dir: Path) -> dict:
-    env = dict(os.environ, PLANARIK_SIMD=path)
-    done = subprocess.run(
-        [sys.executable, __file__, str(inputs_file), str(out_dir)],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=300,
-        cwd=ROOT,
-    )
-    assert done.returncode == 0, f"child with PLANARIK_SIMD={path} failed:\n{done.stderr[-3000:]}"
-    return json.loads((out_dir / "report.json").read_text())
+@contextmanager
+def on_path(path: str) -> Iterator[None]:
+    """Every call inside uses SIMD ``path``; the default again afterwards."""
+    _core.set_simd_path(path)
+    try:
+        yield
+    finally:
+        _core.set_simd_path(None)
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory) -> dict[str, tuple[dict, Path]]:
-    """One child per SIMD path of this CPU: its report and the directory of its arrays."""
-    paths = planarik.simd_paths()
-    root = tmp_path_factory.mktemp("simd")
-    inputs_file = root / "inputs.npz"
-    np.savez(inputs_file, **make_inputs(np.random.default_rng(2024)))
-    return {path: (run_child(path, inputs_file, root / path), root / path) for path in paths}
+def inputs() -> dict[str, np.ndarray]:
+    return make_inputs(np.random.default_rng(2024))
+
+
+@pytest.fixture(scope="module")
+def single_threaded(inputs):
+    """``threads=1`` results of a path, computed once per path: ``single_threaded(path)``."""
+    cache: dict[str, dict[str, np.ndarray]] = {}
+
+    def results(path: str) -> dict[str, np.ndarray]:
+        if path not in cache:
+            with on_path(path):
+                assert planarik.simd_path() == path
+                cache[path] = dict(run_cases(inputs, threads=1))
+        return cache[path]
+
+    return results
 
 
 def test_the_paths_this_cpu_runs_are_listed_and_one_is_in_use():
     paths = planarik.simd_paths()
     assert isinstance(paths, tuple) and "portable" in paths, paths
-    assert set(paths) <= set(KNOWN_PATHS) and len(set(paths)) == len(paths), paths
+    assert list(paths) == [p for p in KNOWN_PATHS if p in paths], "widest first, no repeats"
     assert planarik.simd_path() in paths
 
 
-def test_each_child_runs_the_path_it_forced(runs):
-    for path, (report, _) in runs.items():
-        assert report["forced"] == path
-        assert report["simd_path"] == path, f"PLANARIK_SIMD={path} ran {report['simd_path']}"
-        assert tuple(report["simd_paths"]) == planarik.simd_paths()
+def test_the_listed_paths_are_those_the_cpu_flags_allow():
+    """So that a path is skipped only where the CPU really lacks it."""
+    cpuinfo = Path("/proc/cpuinfo")
+    if not cpuinfo.exists() or os.uname().machine != "x86_64":
+        pytest.skip("needs /proc/cpuinfo on x86-64 to know the CPU's flags")
+    line = next(ln for ln in cpuinfo.read_text().splitlines() if ln.startswith("flags"))
+    flags = set(line.split(":", 1)[1].split())
+    expected = [p for p in WIDE_PATHS if REQUIRED_FLAGS[p] <= flags] + ["portable"]
+    assert list(planarik.simd_paths()) == expected
 
 
-def test_threads_1_and_2_agree_bitwise_on_every_path(runs):
-    mismatches = [
-        f"[{path}] {line}" for path, (r, _) in runs.items() for line in r["thread_mismatches"]
-    ]
+@pytest.mark.parametrize("path", KNOWN_PATHS)
+def test_the_path_gives_the_same_bits_at_threads_1_and_2(path, inputs, single_threaded):
+    skip_unless_runnable(path)
+    expected = single_threaded(path)
+    mismatches = []
+    with on_path(path):
+        assert planarik.simd_path() == path
+        for name, array in run_cases(inputs, threads=2):
+            if not same_bits(expected[name], array):
+                mismatches.append(describe_difference(name, expected[name], array))
     assert not mismatches, f"{len(mismatches)} arrays differ:\n" + "\n".join(mismatches[:20])
 
 
-def test_every_path_gives_bitwise_the_same_results(runs):
-    if len(runs) < 2:
-        pytest.skip(f"this CPU runs only the {next(iter(runs))!r} path: nothing to compare it with")
-    (first, (report, first_dir)), *others = runs.items()
-    mismatches = []
-    for path, (other_report, directory) in others:
-        assert other_report["names"] == report["names"]
-        for name in report["names"]:
-            a, b = np.load(first_dir / f"{name}.npy"), np.load(directory / f"{name}.npy")
-            if not same_bits(a, b):
-                mismatches.append(f"[{first} vs {path}] {describe_difference(name, a, b)}")
+@pytest.mark.parametrize("path", WIDE_PATHS)
+def test_the_wide_path_gives_the_portable_paths_bits(path, single_threaded):
+    skip_unless_runnable(path)
+    wide, portable = single_threaded(path), single_threaded("portable")
+    assert list(wide) == list(portable)
+    mismatches = [
+        describe_difference(name, portable[name], wide[name])
+        for name in portable
+        if not same_bits(portable[name], wide[name])
+    ]
     assert not mismatches, f"{len(mismatches)} arrays differ:\n" + "\n".join(mismatches[:20])
 
 
@@ -253,14 +261,14 @@ def test_an_unknown_path_is_refused_at_import(path):
     assert "panicked" not in done.stderr, done.stderr
 
 
-def test_a_path_this_cpu_cannot_run_is_refused_at_import():
-    unsupported = [path for path in KNOWN_PATHS if path not in planarik.simd_paths()]
-    if not unsupported:
-        pytest.skip(f"this CPU runs every path ({', '.join(KNOWN_PATHS)})")
-    for path in unsupported:
-        done = import_with(path)
+@pytest.mark.parametrize("path", KNOWN_PATHS)
+def test_planarik_simd_forces_a_runnable_path_and_refuses_the_others(path):
+    done = import_with(path)
+    assert done.returncode == 0, done.stderr
+    if path in planarik.simd_paths():
+        assert done.stdout.split() == ["imported", path], done.stdout
+    else:
         assert done.stdout.startswith("raised") and "PlanarikError" in done.stdout, done.stdout
-
-
-if __name__ == "__main__":
-    child_main(*sys.argv[1:])
+        with pytest.raises(planarik.PlanarikError, match=path):
+            _core.set_simd_path(path)
+        assert planarik.simd_path() in planarik.simd_paths()

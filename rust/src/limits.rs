@@ -184,3 +184,6 @@ pub(crate) fn wrap(theta: f64) -> f64 {
         wrapped
     }
 }
+#[cfg(test)]
+#[path = "limits_tests.rs"]
+mod tests;

@@ -178,3 +178,6 @@ impl Goal for Scored<'_> {
         }
     }
 }
+#[cfg(test)]
+#[path = "objective_tests.rs"]
+mod tests;

@@ -2,6 +2,7 @@
 //! planted answers: every expected value is a pose built first (so known to be feasible), a
 //! closed form, or a finite difference, never the optimiser's own output.
 
+use super::ascent::{ascend, Ascent};
 use super::constraints::{columns_of, least_norm, project};
 use super::feasibility::{feasible, newton, Steps, NEWTON_STEPS};
 use super::maximisers::{reach, Maximisers};
@@ -12,6 +13,7 @@ use crate::kernel::tests::Numbers;
 use crate::kernel::{manipulability, Status, Wrt};
 use crate::limits::Limits;
 use crate::objective::{Goal, Objective, Scored};
+use std::f64::consts::PI;
 
 fn end_effector(lengths: &[f64], theta: &[f64]) -> Vec2 {
     let mut q = vec![0.0; theta.len()];
@@ -372,4 +374,219 @@ fn a_seed_angle_of_1e231_rad_is_wrapped_exactly() {
     joint_angles(&q, &mut theta);
     assert!(end_effector(chain.lengths(), &theta).norm() <= 1e-12 * chain.reach());
     assert!(limits.within(2, theta[2]));
+}
+
+/// Link angles of a pose of `lengths` where `S = sum_k l_k^2 e^(2 i q_k)` vanishes (a global
+/// maximiser of the link measure): random angles for links 3.., and links 1 and 2 closing the
+/// polygon of the `l_k^2 e^(2 i q_k)` as a triangle; `None` where no triangle closes it.
+fn planted_maximiser(lengths: &[f64], random: &mut Numbers) -> Option<Vec<f64>> {
+    let mut q: Vec<f64> = lengths.iter().map(|_| random.between(-PI, PI)).collect();
+    let square = |k: usize| Vec2::new((2.0 * q[k]).cos(), (2.0 * q[k]).sin()) * lengths[k].powi(2);
+    let others: Vec2 = (2..lengths.len()).map(square).sum();
+    let (a, b, c) = (lengths[0].powi(2), lengths[1].powi(2), others.norm());
+    if c >= a + b || c <= (a - b).abs() {
+        return None;
+    }
+    // w1 + w2 = -others with |w1| = a, |w2| = b: w1 at the triangle's angle from -others.
+    let towards = (-others.y).atan2(-others.x);
+    let first = towards + ((a * a + c * c - b * b) / (2.0 * a * c)).acos();
+    let w1 = Vec2::new(first.cos(), first.sin()) * a;
+    let w2 = -others - w1;
+    q[0] = 0.5 * first;
+    q[1] = 0.5 * w2.y.atan2(w2.x);
+    Some(q)
+}
+
+#[test]
+fn newton_reaches_a_planted_link_maximiser_from_nearby_on_random_arms() {
+    // The claim of `maximisers::reach`: Newton on "end effector on the target, S = 0" with the
+    // derivatives of S converges from a nearby pose (here 0.05 rad per joint off a planted
+    // maximiser, then swept onto its target) within its 12 steps. Its stop is a residual of
+    // 1e-13 x reach; the final sweep moves the pose by rounding, so S is checked to 1e-12.
+    let mut random = Numbers::new(61);
+    let mut planted = 0;
+    while planted < 150 {
+        let n = 4 + (random.next() * 9.0) as usize;
+        let lengths: Vec<f64> = (0..n).map(|_| random.between(0.5, 2.0)).collect();
+        let Some(q) = planted_maximiser(&lengths, &mut random) else {
+            continue;
+        };
+        planted += 1;
+        let chain = Chain::new(&lengths).unwrap();
+        let mut theta = vec![0.0; n];
+        joint_angles(&q, &mut theta);
+        let target = end_effector(&lengths, &theta);
+        theta
+            .iter_mut()
+            .for_each(|t| *t += random.between(-0.05, 0.05));
+        let p = problem(&chain, None, target);
+        let mut scratch = Scratch::new(n);
+        p.retract(&mut theta, &mut scratch);
+        let mut maximisers = Maximisers::new(n);
+        assert!(
+            reach(&p, &mut scratch, &mut maximisers, &mut theta),
+            "{lengths:?} {q:?}"
+        );
+        let mut found = vec![0.0; n];
+        link_angles(&theta, &mut found);
+        let s: Vec2 = found
+            .iter()
+            .zip(&lengths)
+            .map(|(a, l)| Vec2::new((2.0 * a).cos(), (2.0 * a).sin()) * (l * l))
+            .sum();
+        let reach2 = chain.reach().powi(2);
+        assert!(s.norm() <= 1e-12 * reach2, "S = {s:?}");
+        let top: f64 = lengths.iter().map(|l| l * l).sum::<f64>() / 2.0;
+        let m = manipulability(&scratch.points, Wrt::Link).0[0];
+        assert!(m >= top * (1.0 - 1e-12), "{m} < {top}");
+        assert!((end_effector(&lengths, &theta) - target).norm() <= 1e-12 * chain.reach());
+    }
+}
+
+/// The first-order optimality of an ascent's end (its KKT conditions): with `free` the joints
+/// off their bounds, the gradient projected onto the free joints' self-motion, and how hard
+/// the objective pulls each joint on a bound inward (`g_k - a_k . lambda`, the sign of
+/// `ascent::let_go`), both relative to `max(1, |g|)`.
+fn optimality(
+    scored: &Scored<'_>,
+    theta: &[f64],
+    scratch: &mut Scratch,
+    bounds: Option<&Bounds>,
+) -> (f64, f64) {
+    let n = theta.len();
+    let p = problem(scored.chain, scored.limits, scored.target);
+    p.place(theta, scratch);
+    let mut g = vec![0.0; n];
+    scored.evaluate(theta, &scratch.points, &mut scratch.lanes, &mut g);
+    let mut columns = vec![Vec2::zeros(); n];
+    columns_of(&scratch.points, &mut columns);
+    let side = |k: usize| bounds.map_or(0, |b| b.side(k, theta[k]));
+    let mut projected = vec![0.0; n];
+    let lambda = project(&columns, |k| side(k) == 0, &g, &mut projected);
+    let scale = g.iter().map(|d| d * d).sum::<f64>().sqrt().max(1.0);
+    let stationary = projected.iter().map(|d| d * d).sum::<f64>().sqrt() / scale;
+    let inward = (0..n)
+        .map(|k| {
+            let pull = g[k] - columns[k].dot(&lambda);
+            match side(k) {
+                -1 => pull,
+                1 => -pull,
+                _ => 0.0,
+            }
+        })
+        .fold(0.0f64, f64::max);
+    (stationary, inward / scale)
+}
+
+/// Ascents from planted poses of a 6-link arm (joints 2.. within +-0.6 rad when `limited`):
+/// `wrt`'s log manipulability plus a light rest term (which makes the link measure's maximisers
+/// isolated). Checks every end is exact, within the limits and no worse than its start, and
+/// returns the optimality of each end that did not reach the bound ([`optimality`]), with how
+/// many ended with a joint on a bound.
+fn ascents(wrt: Wrt, limited: bool, seed: u64) -> (Vec<(f64, f64)>, usize) {
+    let mut random = Numbers::new(seed);
+    let n = 6;
+    let r = 0.6;
+    let lengths: Vec<f64> = (0..n).map(|_| random.between(0.5, 2.0)).collect();
+    let chain = Chain::new(&lengths).unwrap();
+    let mut data = vec![f64::NEG_INFINITY, f64::INFINITY];
+    (1..n).for_each(|_| data.extend([-r, r]));
+    let limits = Limits::new(n, &data).unwrap();
+    let limits = limited.then_some(&limits);
+    let rest: Vec<f64> = (0..n).map(|_| random.between(-1.0, 1.0)).collect();
+    let objective = Objective::new(n, Some(wrt), 0.0, Some(rest), 0.05).unwrap();
+    let (mut ends, mut on_bounds) = (Vec::new(), 0);
+    for _ in 0..30 {
+        // Planted: a pose within the limits; its end effector is the target, it the start.
+        let mut theta: Vec<f64> = (0..n)
+            .map(|k| {
+                if k == 0 {
+                    random.between(-PI, PI)
+                } else {
+                    random.between(-r, r)
+                }
+            })
+            .collect();
+        let target = end_effector(&lengths, &theta);
+        let scored = Scored {
+            chain: &chain,
+            limits,
+            objective: &objective,
+            target,
+        };
+        let p = problem(&chain, limits, target);
+        let mut scratch = Scratch::new(n);
+        p.retract(&mut theta, &mut scratch);
+        let mut bounds = Bounds::new(n);
+        if let Some(limits) = limits {
+            bounds.around(limits, &theta);
+        }
+        let bounds = limited.then_some(&bounds);
+        let mut g = vec![0.0; n];
+        let start = scored.evaluate(&theta, &scratch.points, &mut scratch.lanes, &mut g);
+        let (mut steps, mut work) = (Steps::new(n), Ascent::new(n));
+        let stop = || false;
+        let mut end = theta.clone();
+        ascend(
+            &p,
+            &mut scratch,
+            &mut steps,
+            &mut work,
+            &scored,
+            bounds,
+            &mut end,
+            &stop,
+        );
+        p.place(&end, &mut scratch);
+        let value = scored.evaluate(&end, &scratch.points, &mut scratch.lanes, &mut g);
+        assert!(value >= start, "{wrt:?}: {value} < {start}");
+        assert!(p.within(&end));
+        assert!((end_effector(&lengths, &end) - target).norm() <= 1e-12 * chain.reach());
+        if !scored.reached(value) {
+            ends.push(optimality(&scored, &end, &mut scratch, bounds));
+        }
+        on_bounds += usize::from(bounds.is_some_and(|b| (0..n).any(|k| b.side(k, end[k]) != 0)));
+    }
+    (ends, on_bounds)
+}
+
+/// What `ascent::ascend` claims of where it stops: at a stationary point of the objective along
+/// the self-motion, holding on their bounds only joints the objective pushes outward. Its own
+/// stop is a projected gradient of 1e-9 |g|, or a step whose gain, about |Pg|^2 over the
+/// curvature, is below 4 eps |f|: |Pg| up to ~sqrt(16 eps) ~ 1e-7 for f and curvature of order
+/// 1-10. Allowed here: 1e-6, a decade above.
+const OPTIMAL: f64 = 1e-6;
+
+#[test]
+fn an_ascent_on_a_free_arm_ends_where_the_gradient_along_the_self_motion_vanishes() {
+    let (ends, _) = ascents(Wrt::Joint, false, 67);
+    assert!(ends.len() >= 20, "only {} ascents to check", ends.len());
+    for (i, &(stationary, _)) in ends.iter().enumerate() {
+        assert!(stationary <= OPTIMAL, "ascent {i}: |Pg| = {stationary:e}");
+    }
+}
+
+#[test]
+#[ignore = "fails: the ascent holds a joint the sweep then moved off its bound (never let go), \
+            and gives up where the sweep folds a sub-chain straight"]
+fn an_ascent_with_limits_or_the_link_measure_ends_at_a_kkt_point() {
+    // Measured when written: 7 of 30 limited joint-measure ascents, 6 of 30 free and 26 of 30
+    // limited link-measure ones end with |Pg| of 1e-2 to 2e-1. The limited ones hold a joint
+    // off its bound (by 2e-6 to 0.6 rad: the sweep that maps a step back moved it after it was
+    // held, and `let_go` only frees joints on a bound); most free ones have a sub-chain folded
+    // exactly straight (theta_k = 0.0). An ascent started again from such an end climbs on.
+    let mut on_bounds = 0;
+    for (wrt, limited) in [(Wrt::Joint, true), (Wrt::Link, false), (Wrt::Link, true)] {
+        let (ends, bounded) = ascents(wrt, limited, 67);
+        on_bounds += bounded;
+        for (i, &(stationary, inward)) in ends.iter().enumerate() {
+            let what = format!("{wrt:?} limited={limited}, ascent {i}");
+            assert!(stationary <= OPTIMAL, "{what}: |Pg| = {stationary:e}");
+            assert!(
+                inward <= OPTIMAL,
+                "{what}: a joint on a bound pulled in by {inward:e}"
+            );
+        }
+    }
+    assert!(on_bounds >= 5, "only {on_bounds} ascents ended on a bound");
 }

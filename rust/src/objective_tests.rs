@@ -1,11 +1,11 @@
-//! Each term of the objective (`Goal::evaluate`) on its own, against formulas written out here:
-//! log manipulability (link and joint measure) by Cauchy-Binet, the limit margin and the rest
-//! term as plain sums of squares; their gradients against finite differences of those formulas,
+//! Each term of the objective (`Goal::evaluate`) on its own, against formulas written apart from
+//! it: log manipulability (link and joint measure) by Cauchy-Binet (`kernel/tests.rs`), the limit
+//! margin and the rest term as plain sums of squares; their gradients against finite differences of those formulas,
 //! and their values against hand-computed ones.
 
 use super::{Goal, Objective, Scored};
 use crate::chain::{Chain, Vec2};
-use crate::kernel::tests::Numbers;
+use crate::kernel::tests::{det_by_cauchy_binet, Numbers};
 use crate::kernel::{joint_points_of, Wrt};
 use crate::lanes::{F, P};
 use crate::limits::Limits;
@@ -45,31 +45,9 @@ fn evaluate(
     (value, g)
 }
 
-/// `log m = log sqrt(det J J^T)` by Cauchy-Binet, `det = sum_{i<j} (c_i x c_j)^2`, the columns
-/// `c` being the link vectors (link measure) or the end effector seen from each joint point.
+/// `log m = log sqrt(det J J^T)`, the determinant by Cauchy-Binet from libm trigonometry.
 fn log_manipulability(lengths: &[f64], theta: &[f64], wrt: Wrt) -> f64 {
-    let q = link_angles(theta);
-    let links: Vec<(f64, f64)> = q
-        .iter()
-        .zip(lengths)
-        .map(|(a, l)| (l * a.cos(), l * a.sin()))
-        .collect();
-    let columns: Vec<(f64, f64)> = (0..q.len())
-        .map(|k| match wrt {
-            Wrt::Link => links[k],
-            Wrt::Joint => links[k..]
-                .iter()
-                .fold((0.0, 0.0), |s, v| (s.0 + v.0, s.1 + v.1)),
-        })
-        .collect();
-    let mut det = 0.0;
-    for i in 0..columns.len() {
-        for j in i + 1..columns.len() {
-            let cross = columns[i].0 * columns[j].1 - columns[i].1 * columns[j].0;
-            det += cross * cross;
-        }
-    }
-    0.5 * det.ln()
+    0.5 * det_by_cauchy_binet(lengths, &link_angles(theta), wrt).ln()
 }
 
 /// Step of the finite differences, radians.

@@ -28,7 +28,7 @@ impl Numbers {
 
 /// `det(J J^T)` by Cauchy-Binet from libm trigonometry: `sum_{i<j} (u_i x u_j)^2` over the
 /// columns (link vectors, or end effector minus joint point).
-fn det_by_cauchy_binet(lengths: &[f64], q: &[f64], wrt: Wrt) -> f64 {
+pub(crate) fn det_by_cauchy_binet(lengths: &[f64], q: &[f64], wrt: Wrt) -> f64 {
     let n = q.len();
     let links: Vec<(f64, f64)> = (0..n)
         .map(|k| (lengths[k] * q[k].cos(), lengths[k] * q[k].sin()))

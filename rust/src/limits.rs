@@ -208,3 +208,6 @@ pub fn wrap(theta: f64) -> f64 {
         wrapped
     }
 }
+#[cfg(test)]
+#[path = "limits_tests.rs"]
+mod tests;

@@ -15,7 +15,7 @@ fn one(lower: f64, upper: f64) -> Limits {
 }
 
 /// The entry `Limits::new` names, and its value, or a panic if it accepted the data.
-fn refused(n: usize, data: &[f64]) -> (String, f64) {
+fn refused(n: usize, data: &[f64]) -> ([usize; 2], f64) {
     match Limits::new(n, data) {
         Err(Error::BadLimits { index, value, .. }) => (index, value),
         other => panic!("{data:?}: expected BadLimits, got {other:?}"),
@@ -43,28 +43,28 @@ fn ulp(x: f64) -> f64 {
 fn bad_bounds_are_refused_naming_the_first_bad_entry() {
     let nan = f64::NAN;
     let (index, value) = refused(2, &[-1.0, 1.0, nan, 1.0]);
-    assert_eq!(index, "[1, 0]");
+    assert_eq!(index, [1, 0]);
     assert!(value.is_nan());
     let (index, value) = refused(3, &[-1.0, 1.0, -1.0, 1.0, 0.0, nan]);
-    assert_eq!(index, "[2, 1]");
+    assert_eq!(index, [2, 1]);
     assert!(value.is_nan());
     // Only the first of two bad joints is named.
-    assert_eq!(refused(3, &[0.0, 1.0, nan, 0.0, nan, nan]).0, "[1, 0]");
+    assert_eq!(refused(3, &[0.0, 1.0, nan, 0.0, nan, nan]).0, [1, 0]);
     // +inf cannot start an arc, -inf cannot end one.
-    assert_eq!(refused(1, &[INF, INF]), (String::from("[0, 0]"), INF));
-    assert_eq!(refused(1, &[-INF, -INF]), (String::from("[0, 1]"), -INF));
+    assert_eq!(refused(1, &[INF, INF]), ([0, 0], INF));
+    assert_eq!(refused(1, &[-INF, -INF]), ([0, 1], -INF));
     // The wrong way round: named by its upper bound.
     assert_eq!(
         refused(2, &[0.0, 1.0, 0.5, 0.4]),
-        (String::from("[1, 1]"), 0.4)
+        ([1, 1], 0.4)
     );
     // More than the whole circle: 2 pi is allowed (the f64 TAU is exactly 2 x the f64 PI), one
     // ulp more is not.
     assert!(Limits::new(1, &[-PI, PI]).is_ok());
     assert!(Limits::new(1, &[0.0, TAU]).is_ok());
     let over = f64::from_bits(TAU.to_bits() + 1);
-    assert_eq!(refused(1, &[0.0, over]), (String::from("[0, 1]"), over));
-    assert_eq!(refused(1, &[-10.0, -3.0]), (String::from("[0, 1]"), -3.0));
+    assert_eq!(refused(1, &[0.0, over]), ([0, 1], over));
+    assert_eq!(refused(1, &[-10.0, -3.0]), ([0, 1], -3.0));
     // A span is only measured between two finite bounds; a fixed joint is an arc of width 0.
     assert!(Limits::new(2, &[-1e300, INF, -INF, 1e300]).is_ok());
     assert!(Limits::new(1, &[0.3, 0.3]).is_ok());

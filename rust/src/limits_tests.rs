@@ -54,10 +54,7 @@ fn bad_bounds_are_refused_naming_the_first_bad_entry() {
     assert_eq!(refused(1, &[INF, INF]), ([0, 0], INF));
     assert_eq!(refused(1, &[-INF, -INF]), ([0, 1], -INF));
     // The wrong way round: named by its upper bound.
-    assert_eq!(
-        refused(2, &[0.0, 1.0, 0.5, 0.4]),
-        ([1, 1], 0.4)
-    );
+    assert_eq!(refused(2, &[0.0, 1.0, 0.5, 0.4]), ([1, 1], 0.4));
     // More than the whole circle: 2 pi is allowed (the f64 TAU is exactly 2 x the f64 PI), one
     // ulp more is not.
     assert!(Limits::new(1, &[-PI, PI]).is_ok());

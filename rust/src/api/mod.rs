@@ -4,22 +4,23 @@
 //! so results need no copy).
 
 use crate::chain::{Chain, Vec2};
-use crate::engine::{
-    self, Independent, PoseOutput, Poses, Previous, ResolvedPaths, ResolvedRows, Run,
-};
+use crate::engine::{self, Independent, Previous, ResolvedPaths, ResolvedRows, Run};
 use crate::error::{Error, Result};
 use crate::kernel::goal;
-use crate::kernel::jacobian_column;
 pub use crate::kernel::Single;
 use crate::kernel::Status;
-use crate::kernel::Wrt;
 use crate::lanes::{F, P};
 use crate::layout::{
-    plan_inputs, plan_layout, pose_rows, pose_shape, shape_error, single_inputs, solve_inputs,
-    solve_layout, ArrayRef, Broadcast,
+    plan_inputs, plan_layout, shape_error, single_inputs, solve_inputs, solve_layout, ArrayRef,
+    Broadcast,
 };
-use crate::limits::Limits;
 pub use crate::optimize::Redundancy;
+pub use poses::{
+    forward_kinematics_into, jacobian_into, limit_violations_into, manipulability_into, pose_count,
+    wrap_into,
+};
+
+mod poses;
 use crate::parallel::Rows;
 use crate::policy::{Seeding, Unreachable};
 
@@ -270,49 +271,6 @@ pub fn plan_batch_into(
     }
 }
 
-/// The number of poses in `q` `(..., n)`; fails as the pose functions would on its shape (its
-/// values are checked by them, once).
-pub fn pose_count(chain: &Chain, q: ArrayRef<'_>) -> Result<usize> {
-    pose_shape(chain.n(), q)
-}
-
-/// Manipulability of each pose of `q` `(..., n)` (link angles), one value per pose.
-pub fn manipulability_into(
-    chain: &Chain,
-    q: ArrayRef<'_>,
-    wrt: Wrt,
-    run: &Run<'_>,
-    out: &mut [f64],
-) -> Result<()> {
-    let rows = pose_rows(chain.n(), q)?;
-    check_output("manipulability", out.len(), rows)?;
-    let job = Poses {
-        chain,
-        q: q.data,
-        output: PoseOutput::Manipulability(wrt),
-    };
-    engine::run(run, Rows::new(out, 1), chain.n() + 1, &job)
-}
-
-/// Joint points of each pose of `q` `(..., n)`: `2 (n + 1)` values per pose, base first.
-pub fn forward_kinematics_into(
-    chain: &Chain,
-    q: ArrayRef<'_>,
-    run: &Run<'_>,
-    out: &mut [f64],
-) -> Result<()> {
-    let n = chain.n();
-    let rows = pose_rows(n, q)?;
-    let width = 2 * (n + 1);
-    check_output("joint_points", out.len(), rows * width)?;
-    let job = Poses {
-        chain,
-        q: q.data,
-        output: PoseOutput::JointPoints,
-    };
-    engine::run(run, Rows::new(out, width), n + 1, &job)
-}
-
 /// Plans one path `(M, 2)` from one `q0` `(n,)`: [`plan_batch_into`] with `B = 1`, whose errors
 /// name the argument `path` (the object API's name for it).
 #[allow(clippy::too_many_arguments)] // as plan_batch_into
@@ -344,54 +302,8 @@ pub fn path_shape(chain: &Chain, q0: ArrayRef<'_>, path: ArrayRef<'_>) -> Result
     }
 }
 
-/// The Jacobian `(2, n)` of the end effector at each pose of `q` `(..., n)` (link angles), by
-/// `wrt`: column `k` is how the end effector moves per radian of angle `k`. For figures and
-/// checks, one pose at a time (the batch measures never form it).
-pub fn jacobian_into(chain: &Chain, q: ArrayRef<'_>, wrt: Wrt, out: &mut [f64]) -> Result<()> {
-    let n = chain.n();
-    let rows = pose_rows(n, q)?;
-    check_output("jacobian", out.len(), rows * 2 * n)?;
-    let mut points = vec![P::zero(); n + 1];
-    for (pose, jacobian) in q.data.chunks_exact(n).zip(out.chunks_exact_mut(2 * n)) {
-        crate::kernel::joint_points_of(chain, pose, &mut points);
-        let (xs, ys) = jacobian.split_at_mut(n);
-        for k in 0..n {
-            let column = jacobian_column(&points, wrt, k); // before its turn by 90 degrees
-            xs[k] = -column.y.0[0] * chain.scale();
-            ys[k] = column.x.0[0] * chain.scale();
-        }
-    }
-    Ok(())
-}
-
-/// How far each joint angle of `theta` `(..., n)` is outside `limits`, radians, along the circle
-/// (0 within them, to the last bit: compare with [`crate::LIMIT_TOLERANCE`] for "within"); NaN
-/// stays NaN.
-pub fn limit_violations_into(limits: &Limits, theta: ArrayRef<'_>, out: &mut [f64]) -> Result<()> {
-    let n = limits.n();
-    if theta.shape.last() != Some(&n) {
-        return Err(shape_error("theta", &format!("(..., {n})"), theta.shape));
-    }
-    check_output("violations", out.len(), theta.data.len())?;
-    for (row, violations) in theta.data.chunks_exact(n).zip(out.chunks_exact_mut(n)) {
-        for (k, (&angle, violation)) in row.iter().zip(violations).enumerate() {
-            *violation = limits.violation(k, angle);
-        }
-    }
-    Ok(())
-}
-
-/// Each angle wrapped to `(-pi, pi]` (NaN stays NaN): [`crate::limits::wrap`] over an array.
-pub fn wrap_into(angles: &[f64], out: &mut [f64]) -> Result<()> {
-    check_output("wrapped", out.len(), angles.len())?;
-    for (wrapped, &angle) in out.iter_mut().zip(angles) {
-        *wrapped = crate::limits::wrap(angle);
-    }
-    Ok(())
-}
-
 /// Fails unless an output buffer has the `expected` number of entries.
-fn check_output(arg: &'static str, len: usize, expected: usize) -> Result<()> {
+pub(crate) fn check_output(arg: &'static str, len: usize, expected: usize) -> Result<()> {
     if len == expected {
         Ok(())
     } else {

@@ -131,3 +131,38 @@ def test_joint_angles_refuse_limits_of_the_wrong_shape(line):
     plan = compare(LENGTHS, Q0, line).plans["initial"]
     with pytest.raises(planarik.ShapeError, match="limits"):
         plot.plot_joint_angles(plan, np.zeros((4, 2)))
+
+
+def test_shaded_bands_are_where_the_core_puts_a_joint_outside_its_limits(line):
+    # The oracle is the core's own test (planarik.limit_violations, tested on its own): an angle
+    # is shaded exactly when the core judges it outside, here on a grid that is not the plot's
+    # and a micro-degree either side of every edge.
+    bounds_deg = [
+        [-np.inf, np.inf],  # free: nothing shaded
+        [150.0, 250.0],  # an arc across 180: allowed 150..180 and -180..-110
+        [-np.inf, -100.0],  # one-sided upper bound
+        [100.0, np.inf],  # one-sided lower bound
+        [-30.0, 60.0],
+    ]
+    #: Where each joint's allowed arc ends, degrees in [-180, 180] (the seam +-180 included).
+    edges_deg = [[], [150.0, -110.0], [-100.0], [100.0], [-30.0, 60.0]]
+    limits = np.radians(bounds_deg)
+    plan = compare(LENGTHS, Q0, line, seedings=("initial",)).plans["initial"]
+    fig = plot.plot_joint_angles(plan, limits)
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    for k, ax in enumerate(axes):
+        bands = [
+            (p.get_y(), p.get_y() + p.get_height()) for p in ax.patches if isinstance(p, Rectangle)
+        ]
+        edges = np.array(edges_deg[k] + [-180.0, 180.0])
+        near = (edges[:, None] + [-1e-6, 1e-6]).ravel()
+        samples = np.concatenate([np.linspace(-180.0, 180.0, 7919), near])
+        # Clear of the 1e-10 rad (6e-9 degree) tolerance strip at each edge, and on the circle.
+        clear = np.min(np.abs(samples[:, None] - edges[None, :]), axis=1) > 1e-7
+        samples = samples[clear & (np.abs(samples) < 180.0)]
+        violation = planarik.limit_violations(np.radians(samples)[:, None], limits[k : k + 1])
+        outside = violation[:, 0] > planarik.LIMIT_TOLERANCE
+        shaded = np.array([any(lo < x < hi for lo, hi in bands) for x in samples])
+        np.testing.assert_array_equal(shaded, outside, err_msg=f"joint {k + 1}")
+    # Nothing for the free joint; the arc across 180 leaves one band, each one-sided bound one.
+    assert [len(_spans(ax)) for ax in axes] == [0, 1, 1, 1, 2]

@@ -1,0 +1,93 @@
+"""A GIF or MP4 of the arm moving along a plan: the frames, the writer, the file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .._files import write_atomically
+from ..errors import InvalidInputError, PlanarikError
+from ..results import STATUS_OUTSIDE_LIMITS, STATUS_UNREACHABLE
+from ._draw import ARM_COLOR, SQUARE, draw_base, draw_path, finish_spatial, positive_float, pyplot
+
+
+def animate(plan, filename, fps=10, *, dpi=100):
+    """Write a GIF or MP4 of the arm moving along a plan, one frame per path point.
+
+    Parameters
+    ----------
+    plan : Plan
+    filename : str or Path
+        Ends in ``.gif`` (written with Pillow) or ``.mp4`` (needs ``ffmpeg`` on PATH). The file
+        appears only once complete.
+    fps : float, default 10
+    dpi : int, default 100
+
+    Returns
+    -------
+    pathlib.Path
+        The file written. (The figure is closed: an animation is a file, not a figure to reuse.)
+
+    Raises
+    ------
+    PlanarikError
+        For ``.mp4`` when ffmpeg is not installed.
+    """
+    from matplotlib import animation
+
+    out = Path(filename)
+    rate = positive_float("fps", fps)
+    writer = _writer(animation, out.suffix.lower(), rate)
+    fig, update = _frames(plan)
+    frames = np.asarray(plan.status).size
+    anim = animation.FuncAnimation(fig, update, frames=frames, repeat=False, blit=False)
+    try:
+        write_atomically(out, lambda tmp: anim.save(tmp, writer=writer, dpi=dpi))
+    finally:
+        pyplot().close(fig)
+    return out
+
+
+def _frames(plan):
+    """A figure with fixed limits and the frame-update function for ``animate``."""
+    fig, ax = pyplot().subplots(figsize=SQUARE, dpi=100, layout="constrained")
+    reach = 1.05 * float(np.sum(plan.lengths))
+    ax.set_xlim(-reach, reach)
+    ax.set_ylim(-reach, reach)
+    status = np.asarray(plan.status)
+    draw_path(ax, plan.path, status)
+    draw_base(ax)
+    (arm_line,) = ax.plot([], [], "o-", color=ARM_COLOR, lw=2, ms=4, label="arm")
+    (trace,) = ax.plot([], [], "-", color="C2", lw=2, label="end effector so far")
+    finish_spatial(ax, adjustable="box")  # keep the fixed limits: every frame the same view
+    m = status.size
+    ee = np.asarray(plan.joint_points)[:, -1, :]
+
+    def update(i):
+        if status[i] == STATUS_UNREACHABLE:
+            arm_line.set_data([], [])
+            note = " (unreachable)"
+        else:
+            arm_line.set_data(plan.joint_points[i][:, 0], plan.joint_points[i][:, 1])
+            note = " (outside the limits)" if status[i] == STATUS_OUTSIDE_LIMITS else ""
+        trace.set_data(ee[: i + 1, 0], ee[: i + 1, 1])
+        # A distinct title per frame also keeps Pillow from merging identical frames.
+        ax.set_title(f"seeding {plan.seeding!r}: point {i} of {m - 1}{note}")
+        return arm_line, trace
+
+    return fig, update
+
+
+def _writer(animation, suffix, fps):
+    """The matplotlib writer for a file ending in ``suffix``."""
+    if suffix == ".gif":
+        return animation.PillowWriter(fps=fps)
+    if suffix == ".mp4":
+        if not animation.writers.is_available("ffmpeg"):
+            raise PlanarikError(
+                "writing .mp4 needs ffmpeg on PATH and it was not found; install ffmpeg "
+                "or write a .gif instead"
+            )
+        return animation.FFMpegWriter(fps=fps)
+    raise InvalidInputError(f"filename must end in .gif or .mp4, got {suffix or 'no suffix'!r}")

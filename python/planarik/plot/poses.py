@@ -1,0 +1,170 @@
+"""Plots of the arm in space: one pose, a plan's poses, the workspace, and the drift of a closed
+path's loops."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._convert import positive_int
+from ..arm import PlanarArm
+from ..errors import InvalidInputError, ShapeError
+from ..results import STATUS_UNREACHABLE
+from ._draw import (
+    ARM_COLOR,
+    BAD_COLOR,
+    PATH_COLOR,
+    SQUARE,
+    draw_arm,
+    draw_base,
+    draw_path,
+    figure_and_axes,
+    finish_spatial,
+)
+
+
+def plot_pose(arm_or_lengths, q, ax=None, *, target=None, label="arm", color=ARM_COLOR):
+    """Draw one configuration: links, joints, base and end effector.
+
+    Parameters
+    ----------
+    arm_or_lengths : PlanarArm or (n,) float
+    q : (n,) float
+        Link angles in radians.
+    ax : matplotlib Axes, optional
+    target : (2,) float, optional
+        A point to mark, e.g. the IK target.
+    label : str, default "arm"
+    color : matplotlib colour, default "C0"
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, ax = figure_and_axes(ax, SQUARE)
+    lengths = np.asarray(getattr(arm_or_lengths, "lengths", arm_or_lengths), dtype=np.float64)
+    pts = PlanarArm(lengths).forward_kinematics(q)
+    if pts.ndim != 2:
+        raise ShapeError(f"q must have shape (n,) for one pose, got {np.shape(q)}")
+    draw_arm(ax, pts, color=color, label=label)
+    ax.plot(*pts[-1], "*", color=color, markersize=12, label="end effector")
+    if target is not None:
+        t = np.asarray(target, dtype=np.float64)
+        ax.plot(*t, "x", color=BAD_COLOR, markersize=10, mew=2, label="target")
+    draw_base(ax)
+    finish_spatial(ax)
+    return fig
+
+
+def plot_plan(plan, ax=None, every=1):
+    """Draw the arm along a plan, fading from the first pose (faint) to the last (solid).
+
+    Parameters
+    ----------
+    plan : Plan
+    ax : matplotlib Axes, optional
+    every : int, default 1
+        Draw every ``every``-th pose; the last pose is always drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    step = positive_int("every", every)
+    fig, ax = figure_and_axes(ax, SQUARE)
+    status = np.asarray(plan.status)
+    m = status.size
+    idx = [i for i in range(0, m, step) if status[i] != STATUS_UNREACHABLE]
+    with_pose = np.flatnonzero(status != STATUS_UNREACHABLE)
+    if with_pose.size and (not idx or idx[-1] != with_pose[-1]):
+        idx.append(int(with_pose[-1]))
+    for j, (i, alpha) in enumerate(zip(idx, np.linspace(0.15, 1.0, len(idx)))):
+        first, final = j == 0, j == len(idx) - 1
+        label = "last pose" if final else ("first pose" if first else None)
+        draw_arm(ax, plan.joint_points[i], color=ARM_COLOR, alpha=float(alpha), label=label)
+    draw_path(ax, plan.path, status)
+    draw_base(ax)
+    ax.set_title(f"plan, seeding {plan.seeding!r} ({m} points)")
+    finish_spatial(ax)
+    return fig
+
+
+def plot_workspace(arm, path=None, ax=None):
+    """The reachable annulus ``r_n <= |p| <= R_n`` and, optionally, a path in it.
+
+    Parameters
+    ----------
+    arm : PlanarArm or (n,) float
+    path : (M, 2) float, optional
+        Points outside the workspace are marked.
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.patches import Wedge
+
+    if not hasattr(arm, "reach"):
+        arm = PlanarArm(arm)
+    inner, outer = (float(r) for r in arm.reach)
+    fig, ax = figure_and_axes(ax, SQUARE)
+    ring = Wedge(
+        (0.0, 0.0),
+        outer,
+        0.0,
+        360.0,
+        width=(outer - inner) if inner > 0 else None,
+        facecolor=ARM_COLOR,
+        alpha=0.18,
+        edgecolor=ARM_COLOR,
+        label=f"workspace {inner:.4g} ≤ |p| ≤ {outer:.4g}",
+    )
+    ax.add_patch(ring)
+    if path is not None:
+        p = np.asarray(path, dtype=np.float64)
+        if p.ndim != 2 or p.shape[1] != 2:
+            raise ShapeError(f"path must have shape (M, 2), got {p.shape}")
+        r = np.hypot(p[:, 0], p[:, 1])
+        ax.plot(p[:, 0], p[:, 1], ".-", color=PATH_COLOR, label="path")
+        outside = (r < inner) | (r > outer)
+        if outside.any():
+            ax.plot(*p[outside].T, "x", color=BAD_COLOR, mew=2, label="outside workspace")
+    draw_base(ax)
+    ax.set_title("reachable workspace")
+    finish_spatial(ax)
+    return fig
+
+
+def plot_drift(comparison, seeding="previous", ax=None):
+    """The arm at the start of a closed path and after each loop, for one seeding.
+
+    With ``"initial"`` every pose is the same; with ``"previous"`` they drift apart.
+
+    Parameters
+    ----------
+    comparison : Comparison
+        Of a closed path (``comparison.closed``).
+    seeding : str, default "previous"
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if seeding not in comparison.loop_plans:
+        raise InvalidInputError(
+            f"seeding {seeding!r} has no loop plan: the path must be closed and compared with it"
+        )
+    plan = comparison.loop_plans[seeding]
+    m, loops = len(comparison.path), comparison.loops
+    fig, ax = figure_and_axes(ax, SQUARE)
+    ax.plot(*comparison.path.T, "--", color=PATH_COLOR, lw=1, label="path")
+    draw_arm(ax, plan.joint_points[0], color="k", label="start")
+    for k, alpha in zip(range(1, loops + 1), np.linspace(0.3, 1.0, loops)):
+        label = f"after loop {k}" if k in (1, loops) else None
+        draw_arm(ax, plan.joint_points[k * (m - 1)], color=ARM_COLOR, alpha=alpha, label=label)
+    drift = comparison.summary[seeding].drift
+    ax.set_title(f"seeding {seeding!r}: drift after {loops} loops {drift:.3g} rad")
+    draw_base(ax)
+    finish_spatial(ax)
+    return fig

@@ -3,14 +3,19 @@ offsets and a fixed tool link (expected values worked out by hand), and every re
 
 from __future__ import annotations
 
+import ast
+import dataclasses
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import planarik
 from planarik import InvalidInputError, PlanarikError, ShapeError
-from planarik.urdf import URDFError, from_urdf_positions, to_urdf_positions
+from planarik.urdf import Frame, URDFError, from_urdf_positions, to_urdf_positions
 
 yourdfpy = pytest.importorskip("yourdfpy")
 
@@ -68,6 +73,111 @@ def test_defaults_keep_todays_arm():
 def test_bad_frame_arguments_are_refused(kwargs, error, match):
     with pytest.raises(error, match=match):
         planarik.PlanarArm([4.0, 3.5, 3.0], **kwargs)
+
+
+def test_frame_checks_each_value_naming_it_and_its_first_bad_entry():
+    offsets, signs = [0.1, 0.2, 0.3], [1.0, -1.0, 1.0]
+    cases = [
+        ((offsets[:1] + [np.nan] + offsets[2:], signs), {}, InvalidInputError, "joint_offsets"),
+        (([[0.1, 0.2, 0.3]], signs), {}, ShapeError, "joint_offsets"),
+        ((offsets, [1.0, -1.0]), {}, ShapeError, "joint_signs"),
+        ((offsets, [1.0, -1.0, 0.0]), {}, InvalidInputError, "joint_signs"),
+        ((offsets, signs), {"height": -np.inf}, InvalidInputError, "height"),
+        ((offsets, signs), {"base_offset": [0.0, 0.0, 0.0]}, ShapeError, "base_offset"),
+    ]
+    for args, kwargs, error, name in cases:
+        with pytest.raises(error, match=f"^{name}: ") as info:
+            Frame(*args, **kwargs)
+        assert info.value.arg == name
+    with pytest.raises(InvalidInputError, match=r"joint_signs: entry \[2\] is 0.0") as info:
+        Frame(offsets, [1.0, -1.0, 0.0])
+    assert info.value.index == (2,)
+    with pytest.raises(InvalidInputError, match=r"joint_offsets: entry \[1\]") as info:
+        Frame([0.1, np.nan, 0.3], signs)
+    assert info.value.index == (1,)
+
+
+def test_a_frame_is_frozen_and_keeps_its_own_read_only_copies():
+    offsets = np.array([0.1, 0.2, 0.3])
+    frame = Frame(offsets, [1, -1, 1], 0.5, (0.25, -0.75))
+    offsets[0] = 9.0  # the caller's array changes, the frame does not
+    np.testing.assert_array_equal(frame.joint_offsets, [0.1, 0.2, 0.3])
+    assert frame.joint_signs.dtype == np.float64 and frame.height == 0.5
+    np.testing.assert_array_equal(frame.base_offset, [0.25, -0.75])
+    for array in (frame.joint_offsets, frame.joint_signs, frame.base_offset):
+        with pytest.raises(ValueError):
+            array[0] = 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        frame.height = 1.0  # type: ignore[misc]
+    assert frame == Frame([0.1, 0.2, 0.3], [1.0, -1.0, 1.0], 0.5, [0.25, -0.75])
+    assert frame != Frame([0.1, 0.2, 0.3], [1.0, -1.0, 1.0], 0.5)
+    assert Frame.identity(3) == Frame(np.zeros(3), np.ones(3), 0.0, np.zeros(2))
+
+
+def test_an_arm_given_a_frame_behaves_as_one_given_the_four_keywords(tmp_path):
+    keywords = {
+        "joint_offsets": [0.1, 0.2, -0.3, 0.4, 3.0, -2.5],
+        "joint_signs": [1, -1, 1, 1, -1, 1],
+        "height": 0.7,
+        "base_offset": [0.3, -0.2],
+    }
+    old = _placed_arm()  # the four keywords
+    limits = old.limits
+    new = planarik.PlanarArm(old.lengths, limits, frame=Frame(**keywords))
+    assert new.frame == old.frame == Frame(**keywords)
+    for name in ("joint_offsets", "joint_signs", "base_offset"):
+        np.testing.assert_array_equal(getattr(new, name), getattr(old, name), err_msg=name)
+    assert new.height == old.height == 0.7
+    assert repr(new) == repr(old)
+    q = RNG.uniform(-np.pi, np.pi, (50, old.n))
+    np.testing.assert_array_equal(to_urdf_positions(new, q), to_urdf_positions(old, q))
+    positions = RNG.uniform(-4.0, 4.0, (50, old.n))
+    np.testing.assert_array_equal(
+        from_urdf_positions(new, positions), from_urdf_positions(old, positions)
+    )
+    old_text = old.to_urdf(tmp_path / "old.urdf").read_text()
+    assert new.to_urdf(tmp_path / "new.urdf").read_text() == old_text
+    assert (
+        planarik.PlanarArm.from_urdf(old_text).frame
+        == planarik.PlanarArm.from_urdf(new.to_urdf(tmp_path / "again.urdf")).frame
+    )
+
+
+def test_an_arm_without_a_frame_has_none_and_the_identity_conversions():
+    arm = planarik.PlanarArm([4.0, 3.5, 3.0])
+    assert arm.frame is None
+    q = np.array([[0.5, -2.0, 3.0]])  # signs 1, offsets 0: positions are the joint angles
+    np.testing.assert_array_equal(to_urdf_positions(arm, q), [[0.5, -2.5, 5.0 - 2 * np.pi]])
+
+
+def test_a_frame_and_the_keywords_together_or_a_wrong_frame_are_refused():
+    frame = Frame([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])
+    with pytest.raises(InvalidInputError, match="frame: pass a Frame or"):
+        planarik.PlanarArm([4.0, 3.5, 3.0], frame=frame, height=1.0)
+    with pytest.raises(ShapeError, match="frame: has 3 joints, the arm 2 links"):
+        planarik.PlanarArm([4.0, 3.5], frame=frame)
+    with pytest.raises(InvalidInputError, match="frame: expected a planarik.urdf.Frame"):
+        planarik.PlanarArm([4.0, 3.5, 3.0], frame={"height": 1.0})  # type: ignore[arg-type]
+
+
+def test_an_arm_without_a_frame_loads_nothing_of_urdf_and_with_one_no_reading():
+    # The module functions build an arm per call: the plain arm must not pay for URDF support.
+    script = (
+        "import sys, planarik\n"
+        "def loaded():\n"
+        "    print(sorted(m for m in sys.modules if m.startswith('planarik.urdf')))\n"
+        "planarik.PlanarArm([1.0, 2.0])\n"
+        "loaded()\n"
+        "planarik.PlanarArm([1.0, 2.0], height=0.5)\n"
+        "loaded()\n"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, env=env, check=True
+    )
+    plain, placed = (ast.literal_eval(line) for line in done.stdout.splitlines())
+    assert plain == []
+    assert placed == ["planarik.urdf", "planarik.urdf.errors", "planarik.urdf.frame"]
 
 
 # --- out and back in ------------------------------------------------------------------------

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,6 +25,9 @@ from .results import (
     Solution,
     SolveBatchResult,
 )
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .urdf.frame import Frame
 
 __all__ = ["Plan", "PlanarArm", "Solution", "limit_violations"]
 
@@ -46,22 +50,17 @@ class PlanarArm:
         with one infinite bound the angle wrapped to (-pi, pi] is compared with the other.
         NaN, lower > upper or a span over 2 pi is refused naming the entry. Kept as
         :attr:`limits`.
-    joint_offsets : (n,) float64, optional, keyword-only
-        Constant angle offsets, radians: with ``joint_signs``, how the arm's joint angles relate
-        to a robot's joint positions, ``theta_k = sign_k * position_k + offset_k`` (what a URDF
-        whose zero pose is not the arm stretched along x gives). Default zeros.
-    joint_signs : (n,) float64 of +-1, optional, keyword-only
-        -1 for a joint whose positions turn the other way (a URDF axis pointing down the
-        plane's normal). Default ones.
-    height : float, keyword-only
-        How far above the robot's base frame the arm's plane is, along its normal (the URDF's
-        offsets along the joint axes). Default 0.
-    base_offset : (2,) float64, optional, keyword-only
-        Where the first joint's axis meets the plane, in the robot's base-frame plane
-        coordinates: planarik's base (its origin) is that axis. Default ``(0, 0)``.
+    frame : planarik.urdf.Frame or None, keyword-only
+        Where the arm sits in a robot's frame: joint offsets and signs
+        (``theta_k = sign_k * position_k + offset_k``), the plane's height and the base's place
+        in the plane, as :meth:`from_urdf` reads them; kept as :attr:`frame`. Default None: the
+        identity (offsets 0, signs 1, height 0, base at the origin).
+    joint_offsets, joint_signs, height, base_offset : keyword-only
+        The frame's four values given one by one (each None takes its default), instead of
+        ``frame``: see :class:`planarik.urdf.Frame`.
 
-        These four place the arm in a robot's frame, for :meth:`from_urdf`, :meth:`to_urdf`
-        and :mod:`planarik.urdf`'s conversions; solving and planning ignore them.
+        The frame serves :meth:`from_urdf`, :meth:`to_urdf` and :mod:`planarik.urdf`'s
+        conversions; solving and planning ignore it.
 
     Examples
     --------
@@ -78,9 +77,10 @@ class PlanarArm:
         lengths: np.ndarray,
         limits: np.ndarray | None = None,
         *,
+        frame: Frame | None = None,
         joint_offsets: np.ndarray | None = None,
         joint_signs: np.ndarray | None = None,
-        height: float = 0.0,
+        height: float | None = None,
         base_offset: np.ndarray | None = None,
     ) -> None:
         # Validated once (shape (n,), n >= 2, finite, > 0; limits (n, 2)) into the core's arm.
@@ -91,11 +91,18 @@ class PlanarArm:
         self._lengths = _read_only(self._core.lengths)
         core_limits = self._core.limits
         self._limits = None if core_limits is None else _read_only(core_limits)
-        from .urdf import check_frame
+        self._frame: Frame | None = None
+        # The module functions make an arm per call: without a frame, nothing URDF is loaded.
+        if not (
+            frame is None
+            and joint_offsets is None
+            and joint_signs is None
+            and height is None
+            and base_offset is None
+        ):
+            from .urdf.frame import arm_frame
 
-        self._joint_offsets, self._joint_signs, self._height, self._base_offset = check_frame(
-            self.n, joint_offsets, joint_signs, height, base_offset
-        )
+            self._frame = arm_frame(self.n, frame, joint_offsets, joint_signs, height, base_offset)
 
     @property
     def lengths(self) -> np.ndarray:
@@ -114,26 +121,31 @@ class PlanarArm:
         return self._limits
 
     @property
+    def frame(self) -> Frame | None:
+        """The arm's place in a robot's frame (:class:`planarik.urdf.Frame`), or None."""
+        return self._frame
+
+    @property
     def joint_offsets(self) -> np.ndarray:
         """(n,) float64, read-only: ``theta_k = sign_k * position_k + offset_k`` (zeros unless
         given, e.g. by :meth:`from_urdf`)."""
-        return self._joint_offsets
+        return _read_only(np.zeros(self.n)) if self._frame is None else self._frame.joint_offsets
 
     @property
     def joint_signs(self) -> np.ndarray:
         """(n,) float64 of +-1, read-only: see :attr:`joint_offsets` (ones unless given)."""
-        return self._joint_signs
+        return _read_only(np.ones(self.n)) if self._frame is None else self._frame.joint_signs
 
     @property
     def height(self) -> float:
         """The plane's height above the robot's base frame, along its normal (0 unless given)."""
-        return self._height
+        return 0.0 if self._frame is None else self._frame.height
 
     @property
     def base_offset(self) -> np.ndarray:
         """(2,) float64, read-only: where the first joint's axis is in the robot's base-frame
         plane coordinates (zeros unless given)."""
-        return self._base_offset
+        return _read_only(np.zeros(2)) if self._frame is None else self._frame.base_offset
 
     @property
     def n(self) -> int:
@@ -147,12 +159,13 @@ class PlanarArm:
 
     def __repr__(self) -> str:
         # The call that builds this arm again: the lengths and every option not at its default.
+        offsets, signs, base_offset = self.joint_offsets, self.joint_signs, self.base_offset
         options = {
             "limits": None if self._limits is None else self._limits.tolist(),
-            "joint_offsets": self._joint_offsets.tolist() if self._joint_offsets.any() else None,
-            "joint_signs": None if (self._joint_signs == 1).all() else self._joint_signs.tolist(),
-            "height": None if self._height == 0 else self._height,
-            "base_offset": self._base_offset.tolist() if self._base_offset.any() else None,
+            "joint_offsets": offsets.tolist() if offsets.any() else None,
+            "joint_signs": None if (signs == 1).all() else signs.tolist(),
+            "height": None if self.height == 0 else self.height,
+            "base_offset": base_offset.tolist() if base_offset.any() else None,
         }
         shown = "".join(f", {k}={v!r}" for k, v in options.items() if v is not None)
         return f"PlanarArm({self._lengths.tolist()}{shown})"
@@ -422,17 +435,17 @@ class PlanarArm:
         ``planarik[urdf]``): see :func:`planarik.urdf.read_urdf`.
 
         Fixed joints fold into links, joint limits into :attr:`limits` (continuous joints
-        free), angle offsets into :attr:`joint_offsets`, the plane's lift into :attr:`height`.
+        free), angle offsets, signs, the plane's lift and the base's place into :attr:`frame`.
         What is not a planar arm (non-parallel axes, a tilting roll or pitch, a prismatic or
         floating joint, a branching tree without ``tip``) raises
         :class:`planarik.urdf.URDFError` naming the joint.
         """
-        from .urdf import read_urdf
+        from .urdf.read import read_urdf
 
         return read_urdf(path_or_string, base, tip)
 
     def to_urdf(self, path: str | os.PathLike, name: str = "planarik_arm") -> Path:
         """Write the arm as a URDF file (with its limits): see :func:`planarik.urdf.write_urdf`."""
-        from .urdf import write_urdf
+        from .urdf.write import write_urdf
 
         return write_urdf(self, path, name)

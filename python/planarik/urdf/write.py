@@ -1,0 +1,89 @@
+"""Writing a :class:`planarik.PlanarArm` as a URDF file (the layout is in :mod:`planarik.urdf`'s
+notes); it needs nothing beyond planarik."""
+
+from __future__ import annotations
+
+import math
+import os
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .._files import open_atomically
+from ..errors import InvalidInputError
+from .frame import frame_of
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..arm import PlanarArm
+
+
+def write_urdf(arm: PlanarArm, path: str | os.PathLike, name: str = "planarik_arm") -> Path:
+    """Write ``arm`` as a URDF file (see the module's notes for its layout); returns the path.
+
+    The file appears complete or not at all.
+    """
+    if not isinstance(name, str) or not name:
+        raise InvalidInputError(f"name: expected a non-empty string, got {name!r}")
+    robot = ET.Element("robot", name=name)
+    reach = float(np.sum(arm.lengths))
+    radius = 0.02 * reach
+    ET.SubElement(robot, "link", name="base_link")
+    frame = frame_of(arm)
+    limits = frame.position_limits(arm.limits)
+    parent = "base_link"
+    for k in range(arm.n):
+        child = f"link{k + 1}"
+        link = ET.SubElement(robot, "link", name=child)
+        _link_visual(link, float(arm.lengths[k]), radius)
+        limit = limits[k]
+        joint = ET.SubElement(
+            robot, "joint", name=f"joint{k + 1}", type="continuous" if limit is None else "revolute"
+        )
+        ET.SubElement(joint, "parent", link=parent)
+        ET.SubElement(joint, "child", link=child)
+        if k == 0:
+            xyz = (float(frame.base_offset[0]), float(frame.base_offset[1]), frame.height)
+        else:
+            xyz = (float(arm.lengths[k - 1]), 0.0, 0.0)
+        ET.SubElement(
+            joint, "origin", xyz=_exact(xyz), rpy=_exact((0.0, 0.0, frame.joint_offsets[k]))
+        )
+        ET.SubElement(joint, "axis", xyz=_exact((0.0, 0.0, frame.joint_signs[k])))
+        if limit is not None:
+            ET.SubElement(
+                joint,
+                "limit",
+                lower=_exact(limit[:1]),
+                upper=_exact(limit[1:]),
+                effort="0",
+                velocity="0",
+            )
+        parent = child
+    ET.SubElement(robot, "link", name="tool")
+    tool = ET.SubElement(robot, "joint", name="tool_joint", type="fixed")
+    ET.SubElement(tool, "parent", link=parent)
+    ET.SubElement(tool, "child", link="tool")
+    ET.SubElement(tool, "origin", xyz=_exact((float(arm.lengths[-1]), 0.0, 0.0)), rpy="0 0 0")
+    ET.indent(robot)
+    text = ET.tostring(robot, encoding="unicode", xml_declaration=False)
+    out = Path(path)
+    with open_atomically(out) as handle:
+        handle.write(b'<?xml version="1.0"?>\n' + text.encode("utf-8") + b"\n")
+    return out
+
+
+def _link_visual(link: ET.Element, length: float, radius: float) -> None:
+    """A cylinder along the link, so that viewers show the arm (kinematics ignore it)."""
+    visual = ET.SubElement(link, "visual")
+    ET.SubElement(
+        visual, "origin", xyz=_exact((length / 2, 0.0, 0.0)), rpy=_exact((0.0, math.pi / 2, 0.0))
+    )
+    geometry = ET.SubElement(visual, "geometry")
+    ET.SubElement(geometry, "cylinder", radius=_exact((radius,)), length=_exact((length,)))
+
+
+def _exact(values) -> str:
+    """Numbers as URDF text that reads back to the same doubles (``repr``: shortest exact)."""
+    return " ".join(repr(float(v)) for v in values)

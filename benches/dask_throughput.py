@@ -17,8 +17,8 @@ changes over a run; interleaving gives each the same):
   a time), of which only the status counts and each chunk's first row of angles leave the
   workers (checked against the in-process result): the engine's throughput on the cluster,
   reading included;
-- **dask, to zarr**: the same, every row written to a zarr store (the angles uncompressed), as
-  ``examples/dask_1e8.py`` does: the whole pipeline.
+- **dask, to zarr**: the same, every row written to a zarr store (the angles uncompressed), with
+  ``examples/dask_1e8.py``'s helpers (imported from it): the whole pipeline.
 
 Per worker it reports the largest peak resident memory of a round (``VmHWM``, reset before it)
 above the worker's resident memory just before, next to the size of one chunk's input and
@@ -37,6 +37,15 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+from dask_1e8 import (  # noqa: E402 - the example's cluster, rows, writes and memory probes
+    local_cluster,
+    memmapped_rows,
+    peak_memory,
+    reset_peak,
+    zarr_writes,
+)
+
 LENGTHS = np.array([4.0, 3.5, 3.0, 2.5, 2.0])
 Q0 = np.radians([150.0, 90.0, 80.0, 60.0, 40.0])
 
@@ -45,7 +54,7 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     import dask
     import dask.array as da
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     import planarik
     import planarik.dask
@@ -65,15 +74,8 @@ def main(argv=None) -> int:
             f"per-row seeds), best of {args.rounds} interleaved rounds; "
             f"{planarik.simd_path()} kernel; load average {_load()}"
         )
-        cluster = LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-        )
-        with cluster, Client(cluster) as client:
-            table = _memmapped(da, rows, chunk)
+        with local_cluster(2) as cluster, Client(cluster) as client:
+            table = memmapped_rows(rows, chunk)
             warm = planarik.dask.solve_batch(LENGTHS, Q0, table[: 2 * chunk, :2])
             dask.compute(warm.status.sum())  # the workers import planarik
             for seeding in ("shared", "per-row"):
@@ -86,7 +88,7 @@ def main(argv=None) -> int:
                 want = (np.bincount(reference.status, minlength=3), reference.link_angles[starts])
                 del reference
                 if seeding == "shared":
-                    targets, seeds = _memmapped(da, only_targets, chunk), Q0
+                    targets, seeds = memmapped_rows(only_targets, chunk), Q0
                 else:
                     targets, seeds = table[:, :2], table[:, 2:]
                 result = planarik.dask.solve_batch(LENGTHS, seeds, targets)
@@ -103,19 +105,7 @@ def main(argv=None) -> int:
                     return dask.compute(counts, firsts)
 
                 def to_zarr(result=result):
-                    store = folder / "result.zarr"
-                    shutil.rmtree(store, ignore_errors=True)
-                    writes = [
-                        da.to_zarr(
-                            result.link_angles,
-                            str(store),
-                            "link_angles",
-                            compute=False,
-                            **uncompressed(),
-                        ),
-                        da.to_zarr(result.status, str(store), "status", compute=False),
-                    ]
-                    return dask.compute(*writes)
+                    return dask.compute(*zarr_writes(result, folder / "result.zarr"))
 
                 best = {"in-process": float("inf"), "reduced": float("inf"), "zarr": float("inf")}
                 memory: dict = {"reduced": {}, "zarr": {}}
@@ -158,9 +148,9 @@ def _timed(run):
 
 def _on_cluster(client, run):
     """The time of ``run()`` on the cluster, each worker's peak memory growth, the result."""
-    before = client.run(_reset_peak)
+    before = client.run(reset_peak)
     seconds, result = _timed(run)
-    peaks = client.run(_peak)
+    peaks = client.run(peak_memory)
     return seconds, {w: peak - before[w] for w, peak in peaks.items()}, result
 
 
@@ -185,47 +175,6 @@ def _write(path, rng, count, chunk):
     out.flush()
     del out
     return path
-
-
-def _memmapped(da, path, chunk):
-    shape = np.load(path, mmap_mode="r").shape
-    rows = [chunk] * (shape[0] // chunk) + ([shape[0] % chunk] if shape[0] % chunk else [])
-    return da.map_blocks(
-        _read_rows,
-        chunks=(tuple(rows), (shape[1],)),
-        dtype=np.float64,
-        meta=np.empty((0, 0)),
-        path=str(path),
-    )
-
-
-def uncompressed() -> dict:
-    """zarr's keyword for no compression (random angles do not compress; it would only cost)."""
-    import zarr
-
-    major = int(zarr.__version__.split(".")[0])
-    return {"compressors": None} if major >= 3 else {"compressor": None}
-
-
-def _read_rows(path, block_info=None):
-    (start, stop), _ = block_info[None]["array-location"]
-    return np.array(np.load(path, mmap_mode="r")[start:stop])
-
-
-def _reset_peak():
-    Path("/proc/self/clear_refs").write_text("5")  # Linux: peak RSS := current RSS
-    return _status("VmRSS")
-
-
-def _peak():
-    return _status("VmHWM")
-
-
-def _status(field):
-    for line in Path("/proc/self/status").read_text().splitlines():
-        if line.startswith(field + ":"):
-            return int(line.split()[1]) * 1024
-    raise RuntimeError(f"no {field} in /proc/self/status")
 
 
 def _parser():

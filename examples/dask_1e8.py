@@ -15,6 +15,9 @@ prints the status counts (read back from the store), the throughput and each wor
 memory above what it used before the job.
 
 Disk: 16 bytes per target in, 41 out: about 6 GB for 1e8.
+
+``benches/dask_throughput.py`` imports this file's helpers (the cluster, the memory-mapped
+rows, the zarr writes, the peak memory), so the bench measures the pipeline run here.
 """
 
 from __future__ import annotations
@@ -36,7 +39,7 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     import dask
     import dask.array as da
-    from distributed import Client, LocalCluster, progress
+    from distributed import Client, progress
 
     import planarik.dask
 
@@ -45,40 +48,19 @@ def main(argv=None) -> int:
     folder.mkdir(parents=True, exist_ok=True)
     try:
         source = _targets_file(folder / "targets.npy", count, chunk, args.seed)
-        if args.scheduler:
-            cluster = None
-            client = Client(args.scheduler)
-        else:
-            cluster = LocalCluster(
-                n_workers=args.workers,
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",
-                dashboard_address=None,
-            )
-            client = Client(cluster)
-        with client:
-            targets = memmapped_rows(da, source, chunk)
+        cluster = None if args.scheduler else local_cluster(args.workers)
+        with Client(args.scheduler or cluster) as client:
+            targets = memmapped_rows(source, chunk)
             result = planarik.dask.solve_batch(LENGTHS, Q0, targets, unreachable="nan")
             store = folder / "result.zarr"
-            shutil.rmtree(store, ignore_errors=True)
-            writes = [
-                da.to_zarr(
-                    result.link_angles,
-                    str(store),
-                    component="link_angles",
-                    compute=False,
-                    **uncompressed(),
-                ),
-                da.to_zarr(result.status, str(store), component="status", compute=False),
-            ]
-            before = client.run(_reset_peak)
+            writes = zarr_writes(result, store)
+            before = client.run(reset_peak)
             start = time.perf_counter()
             futures = client.compute(writes)
             progress(futures)
             client.gather(futures)
             seconds = time.perf_counter() - start
-            peaks = client.run(_peak_memory)
+            peaks = client.run(peak_memory)
             status = da.from_zarr(str(store), component="status")
             counts = dask.compute(*[(status == code).sum() for code in (0, 1, 2)])
         if cluster is not None:
@@ -102,9 +84,25 @@ def main(argv=None) -> int:
             shutil.rmtree(folder, ignore_errors=True)
 
 
-def memmapped_rows(da, path: Path, chunk: int):
-    """A dask array of the rows of an ``(B, 2)`` .npy file, each task reading its own rows
-    through a memory map (the array itself never travels: only the file name does)."""
+def local_cluster(workers: int):
+    """A ``distributed.LocalCluster`` of ``workers`` processes of one thread each, on loopback."""
+    from distributed import LocalCluster
+
+    return LocalCluster(
+        n_workers=workers,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+    )
+
+
+def memmapped_rows(path: Path, chunk: int):
+    """A dask array of the rows of a 2-d .npy file, ``chunk`` rows a chunk, each task reading
+    its own rows through a memory map (the array itself never travels: only the file name
+    does)."""
+    import dask.array as da
+
     shape = np.load(path, mmap_mode="r").shape
     rows = [chunk] * (shape[0] // chunk) + ([shape[0] % chunk] if shape[0] % chunk else [])
     return da.map_blocks(
@@ -116,12 +114,20 @@ def memmapped_rows(da, path: Path, chunk: int):
     )
 
 
-def uncompressed() -> dict:
-    """zarr's keyword for no compression (random angles do not compress; it would only cost)."""
+def zarr_writes(result, store: Path) -> list:
+    """The lazy writes of ``result``'s ``link_angles`` and ``status`` to a new zarr ``store``,
+    to compute together (the angles uncompressed: random angles do not compress, it would only
+    cost)."""
+    import dask.array as da
     import zarr
 
+    shutil.rmtree(store, ignore_errors=True)
     major = int(zarr.__version__.split(".")[0])
-    return {"compressors": None} if major >= 3 else {"compressor": None}
+    uncompressed = {"compressors": None} if major >= 3 else {"compressor": None}
+    return [
+        da.to_zarr(result.link_angles, str(store), "link_angles", compute=False, **uncompressed),
+        da.to_zarr(result.status, str(store), "status", compute=False),
+    ]
 
 
 def _read_rows(path, block_info=None):
@@ -145,7 +151,7 @@ def _targets_file(path: Path, count: int, chunk: int, seed: int) -> Path:
     return path
 
 
-def _reset_peak() -> int:
+def reset_peak() -> int:
     """Reset this process's peak resident memory (Linux); its current resident memory."""
     try:
         Path("/proc/self/clear_refs").write_text("5")
@@ -154,7 +160,7 @@ def _reset_peak() -> int:
     return _status("VmRSS")
 
 
-def _peak_memory() -> int:
+def peak_memory() -> int:
     return _status("VmHWM")
 
 

@@ -352,3 +352,25 @@ def test_the_1e8_example_at_a_small_size(client, tmp_path):
     assert (
         f"solved {counts[0]}, clamped {counts[1]}, unreachable {counts[2]} of 50000" in run.stdout
     )
+
+
+def test_computing_the_fields_together_calls_the_solver_once_per_chunk(monkeypatch):
+    # Counted in this process (the synchronous scheduler): the probe call at graph-building
+    # time has no rows; then one call per chunk, with that chunk's rows, for all the fields.
+    calls = []
+    for name in ("solve_batch", "plan_batch"):
+        real = getattr(planarik.batch, name)
+
+        def counting(lengths, first, second, *, _real=real, **kwargs):
+            calls.append(len(second) if np.ndim(second) >= 2 else 1)
+            return _real(lengths, first, second, **kwargs)
+
+        monkeypatch.setattr(planarik.batch, name, counting)
+    solved = pdask.solve_batch(LENGTHS, Q0, chunked(TARGETS))
+    assert calls == [0]
+    dask.compute(*solved, scheduler="sync")
+    assert sorted(calls[1:]) == sorted(CHUNKS)
+    calls.clear()
+    plans = pdask.plan_batch(LENGTHS, Q0, chunked(PATHS, (10, 20)))
+    dask.compute(*plans, scheduler="sync")
+    assert calls[0] == 0 and sorted(calls[1:]) == [10, 20]

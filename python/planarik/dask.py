@@ -7,7 +7,8 @@ NamedTuples as the in-process functions (:class:`planarik.SolveBatchResult`,
 is solved until they are computed; then every chunk is one task that calls planarik's in-process
 function on that chunk, with the GIL released for the whole chunk, so the results are bitwise
 equal to one call on the whole array (every row is solved on its own; the thread count never
-changes a result).
+changes a result). The graph is dask's own: one ``dask.array.blockwise`` layer of tasks
+and one ``map_blocks`` layer per field picking it out of the task's result.
 
 - **Threads per task.** ``threads=1`` (the default) runs each task on one thread: the right
   setting when the scheduler runs one task per core (a ``distributed`` worker with
@@ -24,7 +25,8 @@ changes a result).
   their index in the whole array; with several bad entries, which one is reported first may
   differ from the in-process call.
 - **Compute the fields together.** ``dask.compute(*result)`` or one ``dask.array.store`` of all
-  of them runs each chunk's task once; computing one field and then another solves twice.
+  of them runs each chunk's task once (it returns every field; each field's chunk is an item
+  of that); computing one field and then another solves twice.
 
 Example, on a ``distributed`` cluster::
 
@@ -40,20 +42,16 @@ Example, on a ``distributed`` cluster::
 
 from __future__ import annotations
 
-import copy
-import dataclasses
 import functools
 import operator
-import re
 from typing import Any
 
 import numpy as np
 
-import planarik
-
+from . import batch
 from ._convert import as_float_array
-from .batch import PlanBatchResult, SolveBatchResult
-from .errors import PlanarikError, ShapeError, UnreachableTargetError
+from .errors import PlanarikError, ShapeError
+from .results import PlanBatchResult, SolveBatchResult
 
 __all__ = ["manipulability", "plan_batch", "solve_batch"]
 
@@ -62,10 +60,9 @@ def _dask():
     try:
         import dask.array as da
         from dask.base import tokenize
-        from dask.highlevelgraph import HighLevelGraph
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise ImportError("planarik.dask needs dask: pip install 'planarik[dask]'") from exc
-    return da, tokenize, HighLevelGraph
+    return da, tokenize
 
 
 def solve_batch(
@@ -101,27 +98,23 @@ def solve_batch(
         ``link_angles`` (B, n) float64 and ``status`` (B,) uint8: lazy dask arrays chunked like
         the targets' rows.
     """
-    da, tokenize, _ = _dask()
+    da, tokenize = _dask()
     n = _n(lengths)
     kwargs = {"unreachable": unreachable, "threads": threads, **options}
     seeds, seeds_shape = _prepared("seeds", seeds)
     targets, targets_shape = _prepared("targets", targets)
-    planarik.solve_batch(lengths, _probe(seeds, (n,)), _probe(targets, (0, 2)), **kwargs)
+    batch.solve_batch(lengths, _probe(seeds, (n,)), _probe(targets, (0, 2)), **kwargs)
     if len(targets_shape) != 2 or targets_shape[1] != 2:
         raise ShapeError(f"targets: expected shape (B, 2), got {_format(targets_shape)}")
     per_row = _rows_of("seeds", seeds_shape, n, targets_shape[0], "targets", targets_shape)
-    targets, seeds = _aligned(da, ("targets", targets, True), ("seeds", seeds, per_row))
-    rows = targets.chunks[0]
-    name = "planarik-solve_batch-" + tokenize(lengths, seeds, targets, kwargs)
-    task = functools.partial(_solve_block, lengths=lengths, kwargs=kwargs)
-    q, status = _graph(
-        name,
-        task,
-        rows,
-        [targets, seeds],
-        [(f"{name}-link_angles", (n,), np.float64), (f"{name}-status", (), np.uint8)],
+    # The targets' row chunks lead; then in solve_batch's order.
+    inputs = _aligned(da, ("targets", targets, True), ("seeds", seeds, per_row))[::-1]
+    rows = inputs[1][1].chunks[0]
+    name = "planarik-solve_batch-" + tokenize(lengths, inputs, kwargs)
+    outputs = [("link_angles", (n,), np.float64), ("status", (), np.uint8)]
+    return SolveBatchResult(
+        *_per_chunk(name, batch.solve_batch, lengths, kwargs, rows, inputs, outputs)
     )
-    return SolveBatchResult(q, status)
 
 
 def plan_batch(
@@ -158,51 +151,32 @@ def plan_batch(
         ``link_angles`` (B, M, n), ``manipulability`` (B, M), ``status`` (B, M): lazy dask
         arrays chunked by rows (B = 1 when both inputs are shared, as in-process).
     """
-    da, tokenize, _ = _dask()
+    da, tokenize = _dask()
     n = _n(lengths)
     kwargs = {"seeding": seeding, "unreachable": unreachable, "threads": threads, **options}
     q0, q0_shape = _prepared("q0", q0)
     paths, paths_shape = _prepared("paths", paths)
     probe_paths = _probe(paths, (0, 2, 2) if len(paths_shape) == 3 else (2, 2))
-    planarik.plan_batch(lengths, _probe(q0, (n,)), probe_paths, **kwargs)
+    batch.plan_batch(lengths, _probe(q0, (n,)), probe_paths, **kwargs)
     if len(paths_shape) not in (2, 3) or paths_shape[-1] != 2:
         raise ShapeError(f"paths: expected shape (M, 2) or (B, M, 2), got {_format(paths_shape)}")
+    paths_per_row = len(paths_shape) == 3
+    batch_rows = paths_shape[0] if paths_per_row else None
+    q0_per_row = _rows_of("q0", q0_shape, n, batch_rows, "paths", paths_shape)
+    # The paths' row chunks lead; then in plan_batch's order.
+    inputs = _aligned(da, ("paths", paths, paths_per_row), ("q0", q0, q0_per_row))[::-1]
+    # The rows of a per-row input; one path from one pose: B = 1, as in-process, in one task.
+    rows = next((x.chunks[0] for _, x, per_row in inputs if per_row), (1,))
+    name = "planarik-plan_batch-" + tokenize(lengths, inputs, kwargs)
     points = paths_shape[-2]
-    paths_rows = paths_shape[0] if len(paths_shape) == 3 else None
-    if q0_shape == (n,):
-        q0_rows = None
-    elif len(q0_shape) == 2 and q0_shape[1] == n:
-        q0_rows = q0_shape[0]
-    else:
-        raise ShapeError(f"q0: expected shape ({n},) or (B, {n}), got {_format(q0_shape)}")
-    if q0_rows is not None and paths_rows is not None and q0_rows != paths_rows:
-        raise ShapeError(
-            f"q0: expected shape ({n},) or ({paths_rows}, {n}) to match paths "
-            f"{_format(paths_shape)}, got {_format(q0_shape)}"
-        )
-    paths, q0 = _aligned(
-        da, ("paths", paths, paths_rows is not None), ("q0", q0, q0_rows is not None)
+    outputs = [
+        ("link_angles", (points, n), np.float64),
+        ("manipulability", (points,), np.float64),
+        ("status", (points,), np.uint8),
+    ]
+    return PlanBatchResult(
+        *_per_chunk(name, batch.plan_batch, lengths, kwargs, rows, inputs, outputs)
     )
-    if paths_rows is not None:
-        rows = paths.chunks[0]
-    elif q0_rows is not None:
-        rows = q0.chunks[0]
-    else:  # one path from one pose: B = 1, as in-process, in one task
-        rows = (1,)
-    name = "planarik-plan_batch-" + tokenize(lengths, q0, paths, kwargs)
-    task = functools.partial(_plan_block, lengths=lengths, kwargs=kwargs)
-    q, m, status = _graph(
-        name,
-        task,
-        rows,
-        [paths, q0],
-        [
-            (f"{name}-link_angles", (points, n), np.float64),
-            (f"{name}-manipulability", (points,), np.float64),
-            (f"{name}-status", (points,), np.uint8),
-        ],
-    )
-    return PlanBatchResult(q, m, status)
 
 
 def manipulability(
@@ -213,11 +187,11 @@ def manipulability(
     The leading axes may be chunked any way; the last (the links) is one chunk. Returns a lazy
     dask array of shape ``q.shape[:-1]``, chunked like ``q``'s leading axes.
     """
-    da, _, _ = _dask()
+    da, _ = _dask()
     n = _n(lengths)
     kwargs = {"wrt": wrt, "threads": threads, **options}
     q, shape = _prepared("q", q)
-    planarik.manipulability(lengths, _probe(q, (0, n) if len(shape) > 1 else (n,)), **kwargs)
+    batch.manipulability(lengths, _probe(q, (0, n) if len(shape) > 1 else (n,)), **kwargs)
     if len(shape) == 0 or shape[-1] != n:
         raise ShapeError(f"q: expected shape (..., {n}), got {_format(shape)}")
     q = _as_dask(da, q)
@@ -269,15 +243,15 @@ def _probe(x: Any, shape: tuple) -> Any:
     return x  # refused by the conversion, before any shape is looked at
 
 
-def _rows_of(name, shape, n, batch, other, other_shape) -> bool:
-    """Whether ``name`` (shape ``(n,)`` or ``(B, n)``) is one row per batch row; the core's
-    message when it is neither."""
+def _rows_of(name, shape, n, rows, other, other_shape) -> bool:
+    """Whether ``name`` (shape ``(n,)`` or ``(B, n)``) is one row per batch row (``rows`` of
+    them, or None: any number); the core's message when it is neither."""
     if shape == (n,):
         return False
     if len(shape) == 2 and shape[1] == n:
-        if shape[0] != batch:
+        if rows is not None and shape[0] != rows:
             raise ShapeError(
-                f"{name}: expected shape ({n},) or ({batch}, {n}) to match {other} "
+                f"{name}: expected shape ({n},) or ({rows}, {n}) to match {other} "
                 f"{_format(other_shape)}, got {_format(shape)}"
             )
         return True
@@ -312,33 +286,32 @@ def _known(name: str, x) -> None:
 
 
 def _aligned(da, *inputs):
-    """The inputs as dask arrays, whole along every axis but the rows, their row chunks equal.
+    """The inputs as dask arrays, whole along every axis but the rows, their row chunks those
+    of the first per-row dask array (the leader; numpy inputs are chunked like it).
 
-    ``inputs``: ``(name, array, per_row)``; an array shared by all rows is one chunk.
+    ``inputs`` and the result: ``(name, array, per_row)``; an array shared by all rows is one
+    chunk.
     """
-    per_row = [(name, x) for name, x, rowwise in inputs if rowwise]
-    leader = next(((name, x) for name, x in per_row if _is_dask(x)), None)
+    leader = next(((name, x) for name, x, per_row in inputs if per_row and _is_dask(x)), None)
     rows = None
     if leader is not None:
-        _known(leader[0], leader[1])
+        _known(*leader)
         rows = leader[1].chunks[0]
     out = []
-    for name, x, rowwise in inputs:
-        x = _as_dask(da, x, rows if rowwise else None)
+    for name, x, per_row in inputs:
+        x = _as_dask(da, x, rows if per_row else None)
         _known(name, x)
-        if rowwise:
+        if not per_row:
+            x = x.rechunk(-1)
+        else:
             x = x.rechunk({axis: -1 for axis in range(1, x.ndim)})
-            if rows is None:
-                rows = x.chunks[0]
-            elif x.chunks[0] != rows:
+            if rows is not None and x.chunks[0] != rows:
                 raise ShapeError(
                     f"{name}: its row chunks {_chunks(x.chunks[0])} differ from those of "
                     f"{leader[0]} {_chunks(rows)}; rechunk one like the other, e.g. "
                     f"{name}.rechunk({{0: {leader[0]}.chunks[0]}})"
                 )
-        else:
-            x = x.rechunk(-1)
-        out.append(x)
+        out.append((name, x, per_row))
     return out
 
 
@@ -347,124 +320,79 @@ def _chunks(rows: tuple) -> str:
     return f"({text}{', ...' if len(rows) > 4 else ''}; {len(rows)} chunks)"
 
 
-# --- the graph ------------------------------------------------------------------------------------
+# --- the tasks ----------------------------------------------------------------------------------
 
 
-def _graph(name, task, rows, inputs, outputs):
-    """One task per row chunk, ``task(offset, *blocks)`` returning a tuple, and one dask array
-    per element of that tuple: ``outputs`` = ``(name, trailing shape, dtype)``."""
-    da, _, HighLevelGraph = _dask()
-    offsets = np.concatenate([[0], np.cumsum(rows)[:-1]]).astype(int).tolist()
-    layer = {}
-    for i, offset in enumerate(offsets):
-        blocks = [_block_key(x, i) for x in inputs]
-        layer[(name, i)] = (task, offset, *blocks)
-    graph = HighLevelGraph.from_collections(name, layer, dependencies=inputs)
-    arrays = []
-    for k, (out, trailing, dtype) in enumerate(outputs):
-        zeros = (0,) * len(trailing)
-        out_layer = {(out, i, *zeros): (operator.getitem, (name, i), k) for i in range(len(rows))}
-        layers = dict(graph.layers)
-        layers[out] = out_layer
-        dependencies = dict(graph.dependencies)
-        dependencies[out] = {name}
-        arrays.append(
-            da.Array(
-                HighLevelGraph(layers, dependencies),
-                out,
-                chunks=(rows, *((s,) for s in trailing)),
-                dtype=dtype,
-                meta=np.empty((0,) * (1 + len(trailing)), dtype=dtype),
-            )
-        )
-    return arrays
+def _per_chunk(name, func, lengths, kwargs, rows, inputs, outputs):
+    """One task per row chunk calling ``func(lengths, *blocks, **kwargs)``, and one lazy array
+    per field of its result: ``outputs`` = ``(field, trailing shape, dtype)``.
 
-
-def _block_key(x, i: int) -> tuple:
-    """The key of row block ``i`` of ``x``, or of its one block if it is shared."""
-    return (x.name, i if x.numblocks[0] > 1 else 0, *((0,) * (x.ndim - 1)))
-
-
-# --- the tasks ------------------------------------------------------------------------------------
-
-
-def _solve_block(offset, targets, seeds, *, lengths, kwargs):
-    targets, seeds = _aligned_memory(targets), _aligned_memory(seeds)
-    lengths, kwargs = _aligned_memory(lengths), _aligned_options(kwargs)
-    try:
-        q, status = planarik.solve_batch(lengths, seeds, targets, **kwargs)
-    except PlanarikError as exc:
-        rowwise = {"targets"} | ({"seeds"} if np.ndim(seeds) == 2 else set())
-        raise _shifted(exc, offset, rowwise) from None
-    return q, status
-
-
-def _plan_block(offset, paths, q0, *, lengths, kwargs):
-    paths, q0 = _aligned_memory(paths), _aligned_memory(q0)
-    lengths, kwargs = _aligned_memory(lengths), _aligned_options(kwargs)
-    try:
-        result = planarik.plan_batch(lengths, q0, paths, **kwargs)
-    except PlanarikError as exc:
-        rowwise = ({"q0"} if np.ndim(q0) == 2 else set()) | (
-            {"paths"} if np.ndim(paths) == 3 else set()
-        )
-        raise _shifted(exc, offset, rowwise) from None
-    return tuple(result)
-
-
-def _manipulability_block(q, *, lengths, kwargs, block_info=None):
-    q = _aligned_memory(q)
-    lengths, kwargs = _aligned_memory(lengths), _aligned_options(kwargs)
-    try:
-        return planarik.manipulability(lengths, q, **kwargs)
-    except PlanarikError as exc:
-        starts = [lo for lo, _ in block_info[0]["array-location"]] if block_info else []
-        raise _shifted(exc, starts, {"q"}) from None
-
-
-def _aligned_memory(block: Any) -> Any:
-    """``block``, copied if its memory is not aligned for its dtype.
-
-    distributed deserialises small arrays (the task's constants, blocks sent between workers)
-    at any byte offset of a message, and planarik's core refuses a float64 array that is not
-    8-byte aligned (the in-process conversion passes it through as it is); a copy has the same
-    values, so the results are the same bits.
+    ``inputs``: ``(arg name, dask array, per_row)``, aligned by :func:`_aligned`. The task
+    also gets its chunk's first row (a one-element block of ``starts``), to name a bad entry
+    by its index in the whole array; with no per-row input (B = 1) ``starts`` gives the one row.
     """
-    if isinstance(block, np.ndarray) and not block.flags.aligned:
-        return np.array(block, order="C")
-    if dataclasses.is_dataclass(block) and not isinstance(block, type):  # an Objective's rest
-        changes = {
-            f.name: _aligned_memory(getattr(block, f.name))
-            for f in dataclasses.fields(block)
-            if isinstance(getattr(block, f.name), np.ndarray)
-        }
-        return dataclasses.replace(block, **changes) if changes else block
+    da, _ = _dask()
+    starts = da.from_array(np.cumsum((0, *rows[:-1])), chunks=1)
+    args = [starts, ("row",)]
+    for k, (_, x, per_row) in enumerate(inputs):  # axes other than the rows: one chunk each
+        axes = tuple(f"{k}.{axis}" for axis in range(1 if per_row else 0, x.ndim))
+        args += [x, ("row", *axes) if per_row else axes]
+    task = functools.partial(
+        _rows_task,
+        func=func,
+        lengths=lengths,
+        kwargs=kwargs,
+        per_row=frozenset(arg for arg, _, per_row in inputs if per_row),
+    )
+    # concatenate=False: a block is passed in singleton lists (one per axis that is not the
+    # rows), unwrapped by the task; concatenate=True would copy every block.
+    results = da.blockwise(
+        task,
+        ("row",),
+        *args,
+        name=name,
+        dtype=object,
+        meta=np.empty((0,), dtype=object),
+        align_arrays=False,
+        concatenate=False,
+        adjust_chunks={"row": rows},
+    )
+    return [
+        results.map_blocks(
+            operator.getitem,
+            k,
+            name=f"{name}-{field}",
+            chunks=(rows, *((s,) for s in trailing)),
+            new_axis=list(range(1, 1 + len(trailing))) or None,
+            dtype=dtype,
+            meta=np.empty((0,) * (1 + len(trailing)), dtype=dtype),
+        )
+        for k, (field, trailing, dtype) in enumerate(outputs)
+    ]
+
+
+def _rows_task(start, *blocks, func, lengths, kwargs, per_row):
+    blocks = [_unwrapped(block) for block in blocks]
+    return tuple(_called(func, lengths, blocks, kwargs, per_row, [int(start[0])]))
+
+
+def _unwrapped(block):
+    while isinstance(block, list):
+        (block,) = block
     return block
 
 
-def _aligned_options(kwargs: dict) -> dict:
-    return {key: _aligned_memory(value) for key, value in kwargs.items()}
+def _manipulability_block(q, *, lengths, kwargs, block_info=None):
+    starts = [lo for lo, _ in block_info[0]["array-location"]] if block_info else []
+    return _called(batch.manipulability, lengths, [q], kwargs, {"q"}, starts)
 
 
-_ENTRY = re.compile(r"^(?P<arg>\w+): entry \[(?P<index>[0-9, ]+)\]")
-
-
-def _shifted(exc: PlanarikError, offset, rowwise: set) -> PlanarikError:
-    """``exc`` with the entry it names counted in the whole array instead of the chunk.
-
-    ``offset``: the chunk's first row, or (manipulability) the start along each axis.
-    """
-    message = str(exc)
-    match = _ENTRY.match(message)
-    if match is None or match["arg"] not in rowwise:
-        return exc
-    index = [int(i) for i in match["index"].split(",")]
-    starts = offset if isinstance(offset, list) else [offset]
-    for axis, start in enumerate(starts[: len(index)]):
-        index[axis] += int(start)
-    text = f"[{', '.join(str(i) for i in index)}]"
-    shifted = copy.copy(exc)
-    shifted.args = (f"{match['arg']}: entry {text}" + message[match.end() :],)
-    if isinstance(shifted, UnreachableTargetError) and shifted.index is not None:
-        shifted.index = tuple(index)
-    return shifted
+def _called(func, lengths, blocks, kwargs, per_row, starts):
+    """``func`` on one chunk; an error about a per-row argument names the entry by its index in
+    the whole array (``starts``: the chunk's start along each leading axis)."""
+    try:
+        return func(lengths, *blocks, **kwargs)
+    except PlanarikError as exc:
+        if exc.arg not in per_row:
+            raise
+        raise exc.shifted(exc.arg, starts) from None

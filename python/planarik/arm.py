@@ -171,25 +171,12 @@ class PlanarArm:
         return f"PlanarArm({self._lengths.tolist()}{shown})"
 
     def forward_kinematics(self, q: np.ndarray, *, threads: int | None = None) -> np.ndarray:
-        """Joint points of link angles ``q``.
-
-        Parameters
-        ----------
-        q : (..., n) float64
-            Link angles, radians, any leading shape.
-        threads : int or None
-            Worker threads; None uses the default pool (all cores, or ``RAYON_NUM_THREADS``).
-
-        Returns
-        -------
-        points : (..., n + 1, 2) float64
-            Base first, end effector last.
-        """
+        """Joint points ``(..., n + 1, 2)``, base first, of link angles ``q`` ``(..., n)``
+        (radians); ``threads`` as in :meth:`solve_batch`."""
         return self._core.forward_kinematics(as_float_array("q", q), threads=threads)
 
     def fk(self, q: np.ndarray) -> np.ndarray:
-        """Joint points ``(..., n + 1, 2)`` of link angles ``q`` ``(..., n)``: see
-        :meth:`forward_kinematics`."""
+        """:meth:`forward_kinematics` of ``q``."""
         return self.forward_kinematics(q)
 
     def end_effector(self, q: np.ndarray) -> np.ndarray:
@@ -199,41 +186,17 @@ class PlanarArm:
     def manipulability(
         self, q: np.ndarray, *, wrt: str = "link", threads: int | None = None
     ) -> np.ndarray:
-        """Yoshikawa's manipulability ``sqrt(det(J J^T))`` of the end-effector position.
-
-        Parameters
-        ----------
-        q : (..., n) float64
-            Link angles, radians, any leading shape.
-        wrt : {"link", "joint"}
-            Differentiate by the link angles (the paper's; column i of J is
-            ``l_i (-sin q_i, cos q_i)``, maximum ``sum(l**2) / 2``) or by the joint angles
-            (column k is the sum of the link columns k..n). The two measures differ.
-        threads : int or None
-            As in :meth:`forward_kinematics`.
-
-        Returns
-        -------
-        m : (...) float64
-            ``q.shape[:-1]``; 0 (never NaN) at singular poses.
-        """
+        """Yoshikawa's manipulability ``sqrt(det(J J^T))`` ``(...)`` of the end-effector
+        position at link angles ``q`` ``(..., n)``, 0 (never NaN) at singular poses; ``J`` is
+        :meth:`jacobian` by ``wrt`` (the two measures differ; "link", the paper's, has the
+        maximum ``sum(l**2) / 2``). ``threads`` as in :meth:`solve_batch`."""
         return self._core.manipulability(as_float_array("q", q), wrt=wrt, threads=threads)
 
     def jacobian(self, q: np.ndarray, *, wrt: str = "link") -> np.ndarray:
-        """The end effector's Jacobian at link angles ``q``: how it moves per radian.
-
-        Parameters
-        ----------
-        q : (..., n) float64
-            Link angles, radians.
-        wrt : {"link", "joint"}
-            By the link angles (column i is ``l_i (-sin q_i, cos q_i)``) or the joint angles
-            (column k is the sum of the link columns k..n).
-
-        Returns
-        -------
-        jacobian : (..., 2, n) float64
-        """
+        """The end effector's Jacobian ``(..., 2, n)`` at link angles ``q`` ``(..., n)``: how it
+        moves per radian, by the link angles (``wrt="link"``: column i is
+        ``l_i (-sin q_i, cos q_i)``) or the joint angles (``"joint"``: column k is the sum of the
+        link columns k..n)."""
         return self._core.jacobian(as_float_array("q", q), wrt=wrt)
 
     def solve(
@@ -247,29 +210,11 @@ class PlanarArm:
     ) -> Solution:
         """Solve one target from the seed configuration.
 
-        Parameters
-        ----------
-        target : (2,) float64
-            End-effector target.
-        seed : (n,) float64
-            Seed link angles, radians.
-        unreachable : {"raise", "nan", "clamp"}
-            See :meth:`solve_batch`; ``"raise"`` raises :class:`UnreachableTargetError` with
-            the distance and the workspace annulus.
-        objective : Objective or None
-            Choose the exact pose that is locally best for it (with the arm's limits); see
-            :meth:`solve_batch`.
-        starts : int
-            Starting poses for the objective or the limits (see :meth:`solve_batch`).
-
-        Returns
-        -------
-        Solution
-
-        Raises
-        ------
-        JointLimitError
-            The arm has limits and no pose within them was found (it names the joint).
+        ``target`` (2,) and ``seed`` (n,) link angles; ``unreachable`` ("raise" by default:
+        :class:`UnreachableTargetError` with the distance and the workspace annulus),
+        ``objective`` and ``starts`` as in :meth:`solve_batch`. Returns a :class:`Solution`;
+        raises :class:`JointLimitError` (naming the joint) when the arm has limits and no pose
+        within them was found.
         """
         q, points, status = self._core.solve(
             as_float_array("seed", seed),
@@ -388,26 +333,9 @@ class PlanarArm:
     ) -> Plan:
         """Plan the end effector along ``path`` from the initial configuration ``q0``.
 
-        Parameters
-        ----------
-        q0 : (n,) float64
-            Initial link angles, radians.
-        path : (M, 2) float64
-            End-effector points, e.g. from :mod:`planarik.paths`.
-        seeding : {"initial", "previous"}
-            See :meth:`plan_batch`.
-        unreachable : {"nan", "clamp", "raise"}
-            See :meth:`solve_batch`.
-        objective : Objective or None
-            Choose each point's exact pose locally best for it (with the arm's limits):
-            "previous" warm-starts each point from the previous optimised pose, "initial"
-            optimises every point from ``q0``. Points outside the limits get status 3.
-        starts : int
-            Starting poses per point (see :meth:`solve_batch`).
-
-        Returns
-        -------
-        Plan
+        ``q0`` (n,) link angles and ``path`` (M, 2) points (e.g. from :mod:`planarik.paths`);
+        ``seeding``, ``unreachable``, ``objective`` and ``starts`` as in :meth:`plan_batch`.
+        Returns a :class:`Plan`.
         """
         path = as_float_array("path", path)
         q, m, status = self._core.plan(

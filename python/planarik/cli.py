@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from planarik_cli import EXIT_INTERRUPTED as EXIT_INTERRUPTED  # re-exported: part of the API
 from planarik_cli import interrupted
 
-from . import __version__
+from ._core import __version__
 from .commands import batch, paper, plan
 
 COMMANDS = (paper, plan, batch)

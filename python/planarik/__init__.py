@@ -35,6 +35,7 @@ from .results import (
     Solution,
     SolveBatchResult,
 )
+from .seeding import Seeding
 from .timing import Trajectory, retime
 
 __all__ = [
@@ -57,6 +58,7 @@ __all__ = [
     "UnreachableTargetError",
     "__version__",
     "Comparison",
+    "Seeding",
     "SeedingSummary",
     "Summary",
     "Trajectory",

@@ -34,6 +34,9 @@ class PlanarikError(Exception):
         The bad value: the entry, the option or count given, or the shape that came.
     """
 
+    _FACTS: tuple[str, ...] = ()
+    """The names of a subclass's own attributes, given after ``detail``, in order."""
+
     def __init__(
         self,
         message: str,
@@ -41,12 +44,15 @@ class PlanarikError(Exception):
         index: Any = None,
         value: Any = None,
         detail: Any = None,
+        *facts: Any,
     ) -> None:
         super().__init__(message)
         self.arg = arg
         self.index = None if index is None else tuple(int(i) for i in index)
         self.value = value
         self._detail = detail  # the core's error, for shifted(); not pickled
+        for name, fact in zip(self._FACTS, facts):
+            setattr(self, name, fact)
 
     def shifted(self, arg: str, starts: Any) -> PlanarikError:
         """This error with the index of ``arg`` counted from ``starts`` (one start per leading
@@ -89,21 +95,10 @@ class UnreachableTargetError(PlanarikError, ValueError):
         The workspace annulus.
     """
 
-    def __init__(
-        self,
-        message: str,
-        arg: str | None = None,
-        index: Any = None,
-        value: Any = None,
-        detail: Any = None,
-        distance: float | None = None,
-        inner: float | None = None,
-        outer: float | None = None,
-    ) -> None:
-        super().__init__(message, arg, index, value, detail)
-        self.distance = distance
-        self.inner = inner
-        self.outer = outer
+    _FACTS = ("distance", "inner", "outer")
+    distance: float | None = None
+    inner: float | None = None
+    outer: float | None = None
 
 
 class JointLimitError(PlanarikError, ValueError):
@@ -119,16 +114,6 @@ class JointLimitError(PlanarikError, ValueError):
         By how much it is outside its limits, radians.
     """
 
-    def __init__(
-        self,
-        message: str,
-        arg: str | None = None,
-        index: Any = None,
-        value: Any = None,
-        detail: Any = None,
-        joint: int = 0,
-        violation: float = 0.0,
-    ) -> None:
-        super().__init__(message, arg, index, value, detail)
-        self.joint = joint
-        self.violation = violation
+    _FACTS = ("joint", "violation")
+    joint: int = 0
+    violation: float = 0.0

@@ -14,7 +14,7 @@ use numpy::{
 };
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyString, PyTuple};
+use pyo3::types::{PyBool, PyInt, PyString, PyTuple};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Mutex;
 
@@ -67,6 +67,8 @@ pub(crate) fn count<T>(
 ) -> PyResult<T> {
     let integer = if value.is_instance_of::<PyBool>() {
         None
+    } else if value.is_instance_of::<PyInt>() {
+        value.extract::<i64>().ok() // the common case, without a call into Python
     } else {
         let index = value.call_method0("__index__").ok();
         index.and_then(|i| i.extract::<i64>().ok())

@@ -96,3 +96,42 @@ def test_repr_builds_the_same_arm_with_every_option():
     for name in ("lengths", "limits", "joint_offsets", "joint_signs", "base_offset"):
         np.testing.assert_array_equal(getattr(again, name), getattr(arm, name), err_msg=name)
     assert again.height == arm.height == 0.25
+
+
+@pytest.mark.parametrize(
+    ("row", "entry"),
+    [
+        ((-INF, -4.0), (1, 1)),  # no angle wrapped to (-pi, pi] is at or below -4
+        ((4.0, INF), (1, 0)),  # nor at or above 4
+        ((-4.0, INF), (1, 0)),  # from -4 up to pi is more than a turn: free, not what it says
+        ((-INF, 4.0), (1, 1)),
+        ((-INF, -np.nextafter(np.pi, 4)), (1, 1)),  # one ulp beyond -pi
+    ],
+)
+def test_a_one_sided_bound_beyond_pi_is_refused_naming_the_entry(row, entry):
+    # Oracle: the circle. One finite bound compares the angle wrapped to (-pi, pi] with it, so
+    # a bound beyond +-pi either keeps no angle or every angle: no robot has such a joint.
+    limits = np.array([[-INF, INF], row, [-INF, INF]])
+    with pytest.raises(InvalidInputError, match=r"limits: entry \[%d, %d\]" % entry) as caught:
+        planarik.PlanarArm([1.0, 1.0, 1.0], limits=limits)
+    assert (caught.value.arg, caught.value.index) == ("limits", entry)
+    assert "[-pi, pi]" in str(caught.value)
+
+
+def test_one_sided_bounds_at_pi_are_kept():
+    limits = np.array([[-INF, np.pi], [-np.pi, INF], [-INF, -np.pi], [np.pi, INF]])
+    arm = planarik.PlanarArm([1.0, 1.0, 1.0, 1.0], limits=limits)
+    np.testing.assert_array_equal(arm.limits, limits)
+
+
+def test_one_sided_limits_survive_the_urdf_round_trip_as_the_same_robot(tmp_path):
+    pytest.importorskip("yourdfpy", reason="needs yourdfpy (planarik[urdf])")
+    limits = np.array([[-INF, INF], [-INF, -2.0], [0.5, INF], [3.0, 3.5], [-INF, np.pi]])
+    arm = planarik.PlanarArm([1.0, 0.9, 0.8, 0.7, 0.6], limits=limits)
+    back = planarik.PlanarArm.from_urdf(arm.to_urdf(tmp_path / "arm.urdf"))
+    # Oracle: the core's limit test on a dense grid of angles; the same robot keeps the same
+    # angles, however the bounds are written.
+    theta = np.linspace(-2 * np.pi, 2 * np.pi, 20001)[:, None].repeat(5, axis=1)
+    before = planarik.limit_violations(theta, arm.limits) <= planarik.LIMIT_TOLERANCE
+    after = planarik.limit_violations(theta, back.limits) <= planarik.LIMIT_TOLERANCE
+    assert (before == after).all()

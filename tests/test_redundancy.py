@@ -7,6 +7,9 @@ along the self-motion, never from the optimiser's own output.
 
 from __future__ import annotations
 
+from decimal import Decimal
+from fractions import Fraction
+
 import numpy as np
 import pytest
 
@@ -173,9 +176,9 @@ def test_no_pose_within_the_limits_is_status_3_with_the_least_violating_pose():
     assert result.status[0] == planarik.STATUS_OUTSIDE_LIMITS
     assert not np.isnan(result.link_angles).any()
     arm = planarik.PlanarArm(lengths, limits=limits)
-    with pytest.raises(JointLimitError, match="joint [12]") as caught:
+    with pytest.raises(JointLimitError, match="joint [23]") as caught:
         arm.solve([2.0, 0.0], [0.1, 0.2, 0.3])
-    assert caught.value.joint in (1, 2) and caught.value.violation > 0
+    assert caught.value.joint in (2, 3) and caught.value.violation > 0  # numbered from 1
     assert isinstance(caught.value, planarik.PlanarikError)
     # In reach of the held pose: solved within the limits.
     ok = arm.solve([0.0, 3.0], [0.1, 0.2, 0.3])
@@ -295,3 +298,31 @@ def test_extra_starts_that_only_tie_leave_the_seed_s_own_optimum_alone():
     assert planarik.manipulability(PAPER, one.link_angles) == pytest.approx(23.75, rel=1e-12)
     eight = arm.solve(path[7], warm, objective=Objective(), starts=8)
     np.testing.assert_array_equal(one.link_angles, eight.link_angles)
+
+
+def test_a_joint_limit_error_names_the_joint_from_1_as_the_docs_and_plots_do():
+    # Two links of 1 with the elbow (joint 2) held within +-0.01 rad: a target at distance 1
+    # needs the elbow at +-2 pi / 3 (law of cosines), so joint 2 is the one broken, by
+    # 2 pi / 3 - 0.01 at the least-violating pose.
+    arm = planarik.PlanarArm([1.0, 1.0], limits=[[-np.inf, np.inf], [-0.01, 0.01]])
+    with pytest.raises(JointLimitError, match=r"breaks joint 2 ") as caught:
+        arm.solve([1.0, 0.0], [0.3, 0.5])
+    error = caught.value
+    assert error.joint == 2 and error.index == (1,)  # a joint's number; an index into theta
+    assert error.violation == pytest.approx(2 * np.pi / 3 - 0.01, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    "weight",
+    [np.int64(3), np.float32(0.5), np.float64(2.0), 2, Fraction(1, 2), Decimal("0.5")],
+)
+def test_an_objective_weight_may_be_any_real_number_type(weight):
+    objective = Objective(limit_margin=weight, rest_weight=weight)
+    assert objective.limit_margin == objective.rest_weight == float(weight)
+
+
+@pytest.mark.parametrize("weight", [Decimal("0.1"), True, "1", 1 + 0j])
+def test_an_objective_weight_that_is_no_exact_real_number_is_refused(weight):
+    with pytest.raises(InvalidInputError, match=r"objective\.limit_margin") as caught:
+        Objective(limit_margin=weight)
+    assert caught.value.arg == "objective.limit_margin"

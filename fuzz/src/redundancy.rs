@@ -3,7 +3,7 @@
 //!
 //! Properties:
 //! - no panic; `Objective::new` and `Limits::new` refuse exactly the bad weights, rest poses and
-//!   bounds; a call fails exactly for bad input (non-finite seeds or targets, an unreachable
+//!   bounds (one-sided bounds beyond `+-pi` among them); a call fails exactly for bad input (non-finite seeds or targets, an unreachable
 //!   target under `Raise`, band rows either way);
 //! - statuses match the reach test, with status 3 allowed (only with limits) wherever 0 or 1 is;
 //! - status 0 and 1 rows keep the limits (`Limits::within`, to `LIMIT_TOLERANCE`, of every joint
@@ -80,7 +80,7 @@ pub fn run(data: &[u8]) {
     } else {
         let mut bounds = Vec::with_capacity(2 * n);
         for _ in 0..n {
-            let (lo, hi) = match r.byte() % 8 {
+            let (lo, hi) = match r.byte() % 10 {
                 0 => (f64::NEG_INFINITY, f64::INFINITY),
                 1 => (f64::NEG_INFINITY, r.range(-PI, PI)),
                 2 => (r.range(-PI, PI), f64::INFINITY),
@@ -97,6 +97,15 @@ pub fn run(data: &[u8]) {
                     (lo, lo + r.range(0.0, TAU))
                 }
                 6 => (0.0, 0.0),
+                // One-sided bounds anywhere, beyond +-pi too (refused), and exactly +-pi (kept).
+                7 => {
+                    let anywhere = r.range(-TAU, TAU);
+                    (f64::NEG_INFINITY, r.pick(&[anywhere, PI, -PI]))
+                }
+                8 => {
+                    let anywhere = r.range(-TAU, TAU);
+                    (r.pick(&[anywhere, PI, -PI]), f64::INFINITY)
+                }
                 _ => {
                     let c = r.range(-PI, PI);
                     (c - 1.0, c + 1.0)
@@ -116,6 +125,9 @@ pub fn run(data: &[u8]) {
                 && hi != f64::NEG_INFINITY
                 && lo <= hi
                 && !(lo.is_finite() && hi.is_finite() && hi - lo > TAU)
+                // One finite bound is compared with the angle wrapped to (-pi, pi].
+                && !(hi == f64::INFINITY && lo.is_finite() && lo.abs() > PI)
+                && !(lo == f64::NEG_INFINITY && hi.is_finite() && hi.abs() > PI)
         });
         let what = format!("Limits::new with bounds {bounds:?}");
         let Some(limits) = crate::made_exactly_when(Limits::new(n, &bounds), good, &what) else {

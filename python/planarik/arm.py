@@ -47,7 +47,8 @@ class PlanarArm:
     limits : (n, 2) float64, optional
         Lower and upper bounds on the joint angles, radians: two finite bounds are an arc of
         the circle from ``lower`` counter-clockwise to ``upper`` (``[3.0, 3.5]`` crosses pi);
-        with one infinite bound the angle wrapped to (-pi, pi] is compared with the other.
+        with one infinite bound the angle wrapped to (-pi, pi] is compared with the other, which
+        must then lie in [-pi, pi].
         NaN, lower > upper or a span over 2 pi is refused naming the entry. Kept as
         :attr:`limits`.
     frame : planarik.urdf.Frame or None, keyword-only

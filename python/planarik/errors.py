@@ -107,7 +107,8 @@ class JointLimitError(PlanarikError, ValueError):
     Attributes
     ----------
     joint : int
-        The joint (0-based) the least-violating pose found breaks the most.
+        The joint the least-violating pose found breaks the most, numbered from 1 as the docs,
+        plots and CLI number joints (``index`` is its 0-based index into ``theta``).
     value : float
         That joint's angle, wrapped to (-pi, pi].
     violation : float

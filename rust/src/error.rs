@@ -96,12 +96,13 @@ pub enum Error {
     /// A single target in reach whose poses all break the joint limits: the least-violating
     /// pose found breaks joint `joint` the most.
     #[error(
-        "target: no pose within the joint limits found; the nearest breaks joint {joint} \
+        "target: no pose within the joint limits found; the nearest breaks joint {} \
          (theta {} rad outside [{}, {}] by {} rad)",
-        readable(*theta), readable(*lower), readable(*upper), readable(*violation)
+        joint + 1, readable(*theta), readable(*lower), readable(*upper), readable(*violation)
     )]
     OutsideLimits {
-        /// The joint (0-based) broken the most.
+        /// The joint broken the most, as an index (0-based); messages and Python's
+        /// `JointLimitError.joint` number joints from 1, as the docs, plots and CLI do.
         joint: usize,
         /// Its joint angle, wrapped to `(-pi, pi]`.
         theta: f64,
@@ -150,6 +151,7 @@ impl Error {
             Error::Unreachable { index, .. } if !index.is_empty() => Some(index.clone()),
             Error::NonPositiveLength { index, .. } => Some(vec![*index]),
             Error::BadLimits { index, .. } => Some(index.to_vec()),
+            Error::OutsideLimits { joint, .. } => Some(vec![*joint]),
             _ => None,
         }
     }

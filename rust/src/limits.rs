@@ -26,7 +26,8 @@ pub struct Limits {
 }
 
 impl Limits {
-    /// Checks `(n, 2)` row-major bounds: no NaN, `lower <= upper`, a span at most `2 pi`.
+    /// Checks `(n, 2)` row-major bounds: no NaN, `lower <= upper`, a span at most `2 pi`, and a
+    /// finite bound beside an infinite one within `[-pi, pi]`.
     ///
     /// ```
     /// use planarik::Limits;
@@ -65,6 +66,15 @@ impl Limits {
             if lower.is_finite() && upper.is_finite() && upper - lower > TAU {
                 return Err(bad(k, 1, "is more than 2 pi above the lower bound"));
             }
+            // One finite bound is compared with the angle wrapped to (-pi, pi]: beyond +-pi it
+            // keeps no angle, or every angle, and no robot's joint is either.
+            const ONE_SIDED: &str = "a bound with +-inf on the other side must lie in [-pi, pi]";
+            if upper == f64::INFINITY && lower.is_finite() && lower.abs() > PI {
+                return Err(bad(k, 0, ONE_SIDED));
+            }
+            if lower == f64::NEG_INFINITY && upper.is_finite() && upper.abs() > PI {
+                return Err(bad(k, 1, ONE_SIDED));
+            }
             bounds.push((lower, upper));
         }
         Ok(Self { bounds })
@@ -89,16 +99,10 @@ impl Limits {
     /// By how much `theta` is past joint `k`'s arc ([`Self::arc`]): positive past its end,
     /// negative short of its start (the nearer of the two along the circle), 0 on it. On the
     /// circle, so it does not jump where the wrapped angle does (`-pi` and `pi` are one angle).
-    /// An empty arc (a one-sided bound beyond `+-pi`) is missed everywhere, continuously: by the
-    /// distance to its start plus how far it falls short.
     pub(crate) fn excess(&self, k: usize, theta: f64) -> f64 {
         let Some((start, width)) = self.arc(k) else {
             return 0.0;
         };
-        if width < 0.0 {
-            // Past its end by how far the arc is short, plus the way to its start.
-            return wrap(theta - start).abs() - width;
-        }
         let past = along_circle(theta - start); // along the circle from the start, [0, 2 pi)
         if past <= width {
             0.0
@@ -147,10 +151,10 @@ impl Limits {
     }
 
     /// Joint `k`'s allowed angles as an arc of the circle, `(start, width)`: from `start`
-    /// counter-clockwise by `width < 2 pi`; `None` for a free joint. One finite bound is the arc
-    /// to `+-pi` (what the angle wrapped to `(-pi, pi]` can meet); its width is negative when
-    /// no angle can (a lower bound above `pi`, an upper bound below `-pi`). An upper bound of
-    /// exactly `-pi` (or a lower one of `pi`) keeps the one angle `+-pi`.
+    /// counter-clockwise by `width` in `[0, 2 pi)`; `None` for a free joint. One finite bound
+    /// (in `[-pi, pi]`, checked by [`Self::new`]) is the arc to `+-pi`, what the angle wrapped to
+    /// `(-pi, pi]` can meet: an upper bound of exactly `-pi` (or a lower one of `pi`) keeps the
+    /// one angle `+-pi`.
     pub(crate) fn arc(&self, k: usize) -> Option<(f64, f64)> {
         let (lower, upper) = self.bounds[k];
         let (start, width) = match (lower.is_finite(), upper.is_finite()) {

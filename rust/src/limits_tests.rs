@@ -1,6 +1,6 @@
 //! Joint limits against hand-derived values: what `Limits::new` refuses and which entry it
 //! names, `within` on both sides of `LIMIT_TOLERANCE`, arcs across `pi`, one-sided bounds at
-//! `+-pi` (one angle of the circle), empty arcs, the continuity of `excess`, and `wrap` and
+//! `+-pi` (one angle of the circle), one-sided bounds beyond `+-pi` refused, the continuity of `excess`, and `wrap` and
 //! `along_circle` against the remainder computed exactly in integer arithmetic.
 
 use super::{along_circle, wrap, Limits, LIMIT_TOLERANCE};
@@ -62,8 +62,10 @@ fn bad_bounds_are_refused_naming_the_first_bad_entry() {
     let over = f64::from_bits(TAU.to_bits() + 1);
     assert_eq!(refused(1, &[0.0, over]), ([0, 1], over));
     assert_eq!(refused(1, &[-10.0, -3.0]), ([0, 1], -3.0));
-    // A span is only measured between two finite bounds; a fixed joint is an arc of width 0.
-    assert!(Limits::new(2, &[-1e300, INF, -INF, 1e300]).is_ok());
+    // A span is only measured between two finite bounds (a one-sided bound beyond +-pi is
+    // refused for another reason, below); a fixed joint is an arc of width 0.
+    assert!(Limits::new(2, &[-1e300, 1e300, 0.0, 1e-300]).is_err());
+    assert_eq!(refused(2, &[-1e300, INF, -INF, 1e300]), ([0, 0], -1e300));
     assert!(Limits::new(1, &[0.3, 0.3]).is_ok());
     // (n, 2) entries: three numbers are not the limits of two joints.
     match Limits::new(2, &[0.0, 1.0, 2.0]) {
@@ -151,25 +153,22 @@ fn one_sided_bounds_meet_at_pi_which_is_minus_pi() {
 }
 
 #[test]
-fn an_empty_arc_is_missed_everywhere_by_the_way_to_it_plus_its_shortfall() {
-    // Upper -4.0 (below -pi): no wrapped angle reaches it. From pi (its start, -pi) it is
-    // 4 - pi short; from 0 a further pi away: 4 in all, as on the real line.
-    let below = one(-INF, -4.0);
-    assert!((below.violation(0, PI) - (4.0 - PI)).abs() <= 1e-15);
-    assert!((below.violation(0, -PI) - (4.0 - PI)).abs() <= 1e-15);
-    assert!((below.violation(0, 0.0) - 4.0).abs() <= 1e-15);
-    // Lower 4.0 (above pi): its start is the angle 4 - 2 pi = -2.28, which it is 4 - pi short
-    // of reaching pi.
-    let above = one(4.0, INF);
-    assert!((above.violation(0, 4.0 - TAU) - (4.0 - PI)).abs() <= 1e-15);
-    let mut random = Numbers::new(31);
-    for _ in 0..1000 {
-        let theta = random.between(-10.0, 10.0);
-        assert!(
-            !below.within(0, theta) && !above.within(0, theta),
-            "{theta}"
-        );
-        assert!(below.violation(0, theta) >= 4.0 - PI - 1e-15);
+fn a_one_sided_bound_beyond_pi_is_refused() {
+    // One finite bound is compared with the angle wrapped to (-pi, pi]: beyond +-pi it would
+    // keep no angle (upper -4, lower 4) or every angle (lower -4, upper 4). Exactly +-pi is kept.
+    let beyond = f64::from_bits(PI.to_bits() + 1);
+    for (data, entry) in [
+        ([-INF, -4.0], [0, 1]),
+        ([4.0, INF], [0, 0]),
+        ([-4.0, INF], [0, 0]),
+        ([-INF, 4.0], [0, 1]),
+        ([-INF, -beyond], [0, 1]),
+        ([beyond, INF], [0, 0]),
+    ] {
+        assert_eq!(refused(1, &data).0, entry, "{data:?}");
+    }
+    for data in [[-INF, -PI], [PI, INF], [-INF, PI], [-PI, INF]] {
+        assert!(Limits::new(1, &data).is_ok(), "{data:?}");
     }
 }
 
@@ -185,8 +184,8 @@ fn excess_does_not_jump_where_the_wrapped_angle_does() {
         one(3.0, INF),
         one(-INF, -3.0),
         one(-INF, -PI),
-        one(-INF, -4.0),
-        one(4.0, INF),
+        one(-INF, -3.0),
+        one(3.0, INF),
         one(-1.0, 0.5),
         one(0.5, 2.0),
     ];

@@ -71,7 +71,10 @@ impl From<Error> for PyErr {
                 theta,
                 violation,
                 ..
-            } => JointLimitError::new_err((message, arg, index, theta, detail, joint, violation)),
+            } => {
+                let number = joint + 1; // joints are named from 1, as in the message
+                JointLimitError::new_err((message, arg, index, theta, detail, number, violation))
+            }
         }
     }
 }

@@ -7,23 +7,35 @@ use crate::{Error, Objective};
 use numpy::PyUntypedArrayMethods;
 use pyo3::basic::CompareOp;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyInt, PyTuple};
+use pyo3::types::{PyBool, PyFloat, PyTuple};
 
 /// What to maximise over the exact poses of a target (see `planarik.Objective`).
 #[pyclass(frozen, name = "Objective", module = "planarik")]
 pub(crate) struct PyObjective(pub(crate) Objective);
 
-/// A weight as a float: Python and numpy numbers, not bools or strings.
+/// A weight as a float: any real number (`numbers.Real`: Python, numpy and `fractions`
+/// numbers) and a `decimal.Decimal` that a float holds exactly; not a bool, a string or a
+/// complex number.
 fn weight(field: &'static str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let number = !value.is_instance_of::<PyBool>()
-        && (value.is_instance_of::<PyFloat>()
-            || value.is_instance_of::<PyInt>()
-            || value.hasattr("__float__")? && value.hasattr("dtype")?);
-    if !number {
-        let message = format!("expected a number, got {}", value.repr()?);
-        return Err(Error::BadObjective { field, message }.into());
+    let py = value.py();
+    let refuse =
+        |message: String| -> PyResult<f64> { Err(Error::BadObjective { field, message }.into()) };
+    if value.is_instance_of::<PyBool>() {
+        return refuse(format!("expected a real number, got {}", value.repr()?));
     }
-    value.extract::<f64>()
+    let real = py.import("numbers")?.getattr("Real")?;
+    if value.is_instance_of::<PyFloat>() || value.is_instance(&real)? {
+        return value.extract::<f64>();
+    }
+    let decimal = py.import("decimal")?.getattr("Decimal")?;
+    if value.is_instance(&decimal)? {
+        let x: f64 = value.call_method0("__float__")?.extract()?;
+        if decimal.call1((x,))?.eq(value)? {
+            return Ok(x);
+        }
+        return refuse(format!("{} is not exactly a float", value.repr()?));
+    }
+    refuse(format!("expected a real number, got {}", value.repr()?))
 }
 
 /// The rest pose as the package converts arrays (masked arrays refused), one-dimensional.

@@ -502,5 +502,5 @@ def test_unknown_links_and_unreadable_files_are_refused(tmp_path):
     with pytest.raises(URDFError, match="does not exist"):
         planarik.PlanarArm.from_urdf(tmp_path / "missing.urdf")
     (tmp_path / "bad.urdf").write_text("this is not xml")
-    with pytest.raises(URDFError, match="could not be read"):
+    with pytest.raises(URDFError, match="bad.urdf is not well-formed XML: Start tag expected"):
         planarik.PlanarArm.from_urdf(tmp_path / "bad.urdf")

@@ -36,7 +36,13 @@ link's frame.
 **What is refused**, with a :class:`URDFError` naming the joint: a joint axis not parallel to the
 first joint's, an origin roll or pitch that tilts the axes out of parallel, a prismatic, planar,
 floating or mimic joint on the chain, a branching tree without ``tip``, fewer than two revolute
-joints, a link of zero length (two axes on one line, or the tip on the last axis).
+joints, a link of zero length (two axes on one line, or the tip on the last axis). Before
+yourdfpy reads it, the file itself: XML that is not well-formed (with the parser's reason and
+line; nothing is printed), a DOCTYPE (entities, DTDs), a root other than a named ``<robot>``, a
+link or joint without a name or with another's, a joint without its parent or child link or
+naming one not in the file, a link that is the child of two joints, an origin's ``xyz`` or
+``rpy`` or an axis that is not three finite numbers, and without ``base`` a file with other than
+one root link. Messages list at most five names and count the rest.
 
 **What is written** (:func:`write_urdf`): ``base_link``, ``link1`` .. ``linkn`` and ``tool``,
 joined by ``joint1`` .. ``jointn`` (revolute with the arm's limits, continuous where free) and a
@@ -47,8 +53,10 @@ the base link's x-y plane; joint 1's origin at ``(base_offset, height)``, joint 
 them; planarik has none).
 
 **The files.** ``frame.py``: :class:`Frame` and the position conversions (what the arm itself
-imports); ``chain.py``: the file to its chain of joints; ``read.py``: the chain to an arm;
-``write.py``: an arm to a file; ``errors.py``: :class:`URDFError` and :data:`TOLERANCE`.
+imports); ``text.py``: the file parsed strictly and its tree checked; ``chain.py``: the checked
+tree to its chain of joints; ``read.py``: the chain to an arm;
+``write.py``: an arm to a file; ``errors.py``: :class:`URDFError`, :data:`TOLERANCE` and how
+messages list names.
 """
 
 from __future__ import annotations

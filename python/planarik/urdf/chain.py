@@ -1,87 +1,55 @@
-"""From a URDF to its chain: the file loaded with yourdfpy, the joints from ``base`` to ``tip``
-and each joint's frame at the zero position, refusing joints planarik cannot model."""
+"""From a URDF's checked tree to its chain: the robot read by yourdfpy, the joints from
+``base`` to ``tip`` and each joint's frame at the zero position, refusing joints planarik
+cannot model."""
 
 from __future__ import annotations
 
-import io
-import os
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidInputError
-from .errors import URDFError
+from .errors import URDFError, listed
 
 
-def load(source: Any):
+def robot_of(root: Any, what: str) -> Any:
+    """yourdfpy's robot of the tree that :func:`planarik.urdf.text.root_links` checked.
+
+    ``URDF.load`` would parse the text again and, when that fails, parse it forgivingly; this is
+    the rest of what it does with a parsed root. No scene graph: planarik needs the joints only.
+    """
     try:
         import yourdfpy
+        from lxml import etree
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise ImportError("reading a URDF needs yourdfpy: pip install 'planarik[urdf]'") from exc
-    if isinstance(source, bytes):
-        handle: Any = io.BytesIO(source)
-        what = "the URDF given"
-    elif isinstance(source, str) and source.lstrip().startswith("<"):
-        handle = io.BytesIO(source.encode("utf-8"))
-        what = "the URDF given"
-    elif isinstance(source, (str, os.PathLike)):
-        path = Path(source)
-        if not path.is_file():
-            raise URDFError(
-                f"URDF file {path} does not exist" if not path.exists() else f"{path} is not a file"
-            )
-        handle, what = str(path), f"URDF file {path}"
-    else:
-        raise InvalidInputError(
-            f"source: expected a file name or the URDF's XML, got {type(source).__name__}"
-        )
+    etree.strip_tags(root, etree.Comment)
+    etree.cleanup_namespaces(root)
     try:
-        urdf = yourdfpy.URDF.load(
-            handle, build_scene_graph=False, load_meshes=False, build_collision_scene_graph=False
-        )
-    except Exception as exc:  # lxml, yourdfpy and value errors alike: the file is unreadable
+        return yourdfpy.URDF._parse_robot(xml_element=root)
+    except Exception as exc:  # yourdfpy's and value errors alike: the file is unreadable
         raise URDFError(
             f"{what} could not be read: {' '.join(str(exc).split()) or type(exc).__name__}"
         ) from None
-    if urdf.robot is None:
-        raise URDFError(f"{what} holds no robot")
-    return urdf
 
 
-def chain_of(robot: Any, base: str | None, tip: str | None) -> tuple[list, str, str]:
-    """The joints from ``base`` to ``tip``, in order; and the two link names."""
+def chain_of(robot: Any, base: str, tip: str | None) -> tuple[list, str, str]:
+    """The joints from ``base`` to ``tip``, in order; and the tip's name. The tree is checked
+    (:func:`planarik.urdf.text.root_links`): every joint joins two links of the file, and every
+    link is the child of one joint at most."""
     links = {link.name for link in robot.links}
-    parent_of: dict[str, Any] = {}
+    parent_of = {joint.child: joint for joint in robot.joints}
     children: dict[str, list] = {}
     for joint in robot.joints:
-        for end in (joint.parent, joint.child):
-            if end not in links:
-                raise URDFError(
-                    f"joint '{joint.name}' names link '{end}', which is not in the file", joint.name
-                )
-        if joint.child in parent_of:
-            raise URDFError(
-                f"link '{joint.child}' is the child of two joints "
-                f"('{parent_of[joint.child].name}', '{joint.name}'): not a tree",
-                joint.name,
-            )
-        parent_of[joint.child] = joint
         children.setdefault(joint.parent, []).append(joint)
     for name, role in ((base, "base"), (tip, "tip")):
         if name is not None and name not in links:
             raise URDFError(f"{role}: link '{name}' is not in the file", name)
-    if base is None:
-        roots = [link.name for link in robot.links if link.name not in parent_of]
-        if len(roots) != 1:
-            raise URDFError(f"the file has {len(roots)} root links ({roots}); pass base=")
-        base = roots[0]
     if tip is None:
         chain, link = [], base
         while children.get(link):
             below = children[link]
             if len(below) > 1:
-                names = ", ".join(f"'{j.name}'" for j in below)
+                names = listed([j.name for j in below])
                 raise URDFError(
                     f"the tree branches at link '{link}' (joints {names}); pass tip= the end "
                     "effector's link",

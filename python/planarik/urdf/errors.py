@@ -21,3 +21,15 @@ class URDFError(PlanarikError, ValueError):
     def __init__(self, message: str, joint: str | None = None) -> None:
         super().__init__(message)
         self.joint = joint
+
+
+LISTED = 5
+"""How many names a refusal lists before it only counts the rest."""
+
+
+def listed(names: list[str]) -> str:
+    """The first :data:`LISTED` names quoted, then how many more: a file with 200,000 loose links
+    gets a message of one line, not of 200,000 names."""
+    shown = ", ".join(f"'{name}'" for name in names[:LISTED]) or "none"
+    rest = len(names) - LISTED
+    return f"{shown} and {rest:,} more" if rest > 0 else shown

@@ -11,9 +11,10 @@ import numpy as np
 
 from ..angles import wrap
 from ..arm import PlanarArm
-from .chain import chain_of, joint_frames, load, origin
+from .chain import chain_of, joint_frames, origin, robot_of
 from .errors import TOLERANCE, URDFError
 from .frame import Frame
+from .text import parse, root_links, the_root
 
 
 def read_urdf(
@@ -42,7 +43,10 @@ def read_urdf(
     ImportError
         yourdfpy is not installed (``pip install 'planarik[urdf]'``).
     """
-    robot = load(source).robot
+    root, what = parse(source)
+    roots = root_links(root)  # checks the tree
+    base = the_root(roots) if base is None else base  # a file of loose links stops here,
+    robot = robot_of(root, what)  # before yourdfpy reads its every link
     chain, base, tip = chain_of(robot, base, tip)
     frames = joint_frames(chain)
     revolute = [

@@ -112,7 +112,8 @@ def test_a_one_sided_bound_beyond_pi_is_refused_naming_the_entry(row, entry):
     # Oracle: the circle. One finite bound compares the angle wrapped to (-pi, pi] with it, so
     # a bound beyond +-pi either keeps no angle or every angle: no robot has such a joint.
     limits = np.array([[-INF, INF], row, [-INF, INF]])
-    with pytest.raises(InvalidInputError, match=r"limits: entry \[%d, %d\]" % entry) as caught:
+    pattern = rf"limits: entry \[{entry[0]}, {entry[1]}\]"
+    with pytest.raises(InvalidInputError, match=pattern) as caught:
         planarik.PlanarArm([1.0, 1.0, 1.0], limits=limits)
     assert (caught.value.arg, caught.value.index) == ("limits", entry)
     assert "[-pi, pi]" in str(caught.value)

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -323,3 +324,80 @@ def test_cli_unreachable_points_need_clamping_to_be_timed(tmp_path, capsys):
     assert "--unreachable clamp" in err
     assert main([*argv, "--unreachable", "clamp", "--trajectory", str(tmp_path / "t.npz")]) == 0
     assert (tmp_path / "t.npz").exists()
+
+
+# --- what cannot be right is refused -----------------------------------------------------------
+
+LINE = np.array([[0.0, 0.0], [1.0, 0.0]])  # joint 1 turns 1 rad, joint 2 stays
+
+
+def _line_duration(d, v, a):
+    """The time-optimal rest-to-rest motion along a straight line of length d: accelerate at a,
+    cruise at v if it is reached, brake at a (the textbook trapezoid or triangle)."""
+    return d / v + v / a if d > v * v / a else 2 * math.sqrt(d / a)
+
+
+@pytest.mark.parametrize(("vmax", "amax"), [(1e300, 1e300), (1e-100, 1e-200), (1.0, 1e-300)])
+def test_extreme_limits_give_the_textbook_duration(vmax, amax):
+    # toppra works in a fixed range of path speeds: retime rescales time by a power of two
+    # (exact) to bring these limits into it, instead of an infinite or capped answer.
+    traj = planarik.retime(LINE, max_velocity=vmax, max_acceleration=amax)
+    assert traj.duration == pytest.approx(_line_duration(1.0, vmax, amax), rel=1e-6)
+    assert np.all(np.abs(traj.joint_velocities) <= vmax)
+
+
+@pytest.mark.parametrize(("vmax", "amax"), [(1e-200, 1.0), (1e-30, 1e-30)])
+def test_limits_too_far_apart_for_floating_point_are_refused(vmax, amax):
+    # v^2 / (a d) below 1e-30: the speed-up would be that part of the motion, below what
+    # floating point resolves (it gave an infinite duration, with RuntimeWarnings).
+    with pytest.raises(InvalidInputError, match="max_velocity: ") as info:
+        planarik.retime(LINE, max_velocity=vmax, max_acceleration=amax)
+    assert info.value.arg == "max_velocity"
+
+
+@pytest.mark.parametrize("count", [3, 4])
+def test_nearly_repeated_poses_are_one_sample(count):
+    # poses 1e-15 rad apart: rounding noise, not motion (they gave an infinite duration, or
+    # toppra's "not controllable" / "bad input gridpoints")
+    q = np.array([[0.0, 0.0], [1e-15, 0.0], [1.0, 0.0], [1.0 + 1e-15, 0.0]])[:count]
+    traj = planarik.retime(q, max_velocity=1.0, max_acceleration=100.0)
+    assert traj.duration == pytest.approx(_line_duration(1.0, 1.0, 100.0), rel=1e-6)
+    twins_dropped = planarik.retime(q[[0, 2]], max_velocity=1.0, max_acceleration=100.0)
+    assert traj.times.tobytes() == twins_dropped.times.tobytes()
+    assert traj.waypoints[0] == traj.waypoints[1] == 0
+    assert traj.times[traj.waypoints[0]] == traj.times[traj.waypoints[1]]
+    assert len(traj.times) == 2 and traj.waypoints[-1] == 1
+
+
+def test_poses_within_rounding_of_each_other_are_at_rest():
+    q0 = np.radians([150, 90, 80, 60, 40])
+    traj = planarik.retime(np.array([q0, q0 + 1e-15]), max_velocity=1.0, max_acceleration=1.0)
+    assert traj.duration == 0.0 and traj.times.shape == (1,)
+    np.testing.assert_array_equal(traj.waypoints, [0, 0])
+
+
+def _outside_limits_plan():
+    # joint 2 kept within +-10 deg: the far points of this line cannot be reached so (status 3)
+    limits = np.radians([[-180, 180], [-10, 10], [-180, 180]])
+    arm = planarik.PlanarArm([1.0, 1.0, 1.0], limits=limits)
+    return arm.plan(np.radians([0, 5, 5]), np.array([[2.9, 0.3], [1.0, 1.0], [0.3, 0.5]]))
+
+
+def test_a_plan_outside_the_joint_limits_is_refused_unless_allowed():
+    plan = _outside_limits_plan()
+    bad = np.flatnonzero(plan.status == planarik.STATUS_OUTSIDE_LIMITS)
+    assert bad.size and (plan.status != planarik.STATUS_UNREACHABLE).all()
+    message = f"plan: point {bad[0]} has status 3 (outside the joint limits); pass allow_status"
+    with pytest.raises(InvalidInputError, match=re.escape(message)) as info:
+        planarik.retime(plan, max_velocity=1.0, max_acceleration=1.0)
+    assert info.value.arg == "plan" and info.value.index == (bad[0],)
+    timed = planarik.retime(plan, max_velocity=1.0, max_acceleration=1.0, allow_status=(0, 1, 3))
+    plain = planarik.retime(plan.link_angles, max_velocity=1.0, max_acceleration=1.0)
+    assert timed.times.tobytes() == plain.times.tobytes()
+
+
+@pytest.mark.parametrize("allow", [(0, 1, 2), (0, 7), "0,1"])
+def test_allow_status_cannot_allow_nan_rows_or_unknown_codes(allow):
+    with pytest.raises(InvalidInputError, match="allow_status: ") as info:
+        planarik.retime(LINE, max_velocity=1.0, max_acceleration=1.0, allow_status=allow)
+    assert info.value.arg == "allow_status"

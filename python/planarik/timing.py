@@ -8,7 +8,8 @@ A plan says where the arm is at each path point, not when. :func:`retime` gives 
    short way round), are joined by a cubic spline (scipy's not-a-knot ``CubicSpline``, through
    toppra's ``SplineInterpolator``) in the path parameter ``s``: the cumulative joint-space
    chord length ``|theta_(i+1) - theta_i|``, scaled to ``[0, 1]``. The spline goes through every
-   planned pose, in order; consecutive equal poses are one point of it.
+   planned pose, in order; a pose within rounding of the previous one (``_MERGE_ULPS``)
+   is that point again.
 2. **The time law.** toppra's TOPP-RA finds the fastest ``s(t)`` from rest to rest with
    ``|d theta_k / dt| <= max_velocity_k`` and ``|d^2 theta_k / dt^2| <= max_acceleration_k`` on
    a grid of the path (every spline knot, and each spline piece cut into equal parts, about
@@ -37,18 +38,27 @@ from typing import Any
 import numpy as np
 
 from ._convert import as_float_array
+from ._time_law import GRID_POINTS, TimeLaw, time_law
 from .angles import to_joint_angles, to_link_angles
 from .errors import InvalidInputError, PlanarikError, ShapeError
 
 __all__ = ["GRID_POINTS", "MAX_SAMPLES", "Trajectory", "retime"]
 
-GRID_POINTS = 2000
-"""About how many grid points toppra's TOPP-RA gets for a path (at least one per spline piece)."""
 MAX_SAMPLES = 10**8
 """More samples than this (a ``dt`` far below the duration) are refused rather than allocated."""
-_TIME_MARGIN = 1e-12
-"""Relative time added on top of the exact stretch, so that rounding cannot put a sample above a
-limit."""
+_MERGE_ULPS = 64
+"""Consecutive poses closer than this many ulps of the largest joint angle (or this many 2^-52
+parts of the path's length) are one pose: the joint angles are differences of link angles, shifted
+by multiples of 2 pi, so they carry a few ulps of rounding; a step that small is noise, and as a
+spline piece its parameter interval would be too small for toppra's grid to resolve."""
+_SPEED_RANGE = (-80, 20)
+"""log2 of the path speeds toppra is given: ``s'^2`` from 2^-80 (well above underflow: below it
+toppra's ``s'`` vanishes and the duration is infinite) to ``s''`` at 2^20 (two orders under the
+1e8 at which toppra caps them, giving a slower law than the limits allow)."""
+_SPEED_TARGET = 10
+"""log2 of the ``s''`` a rescaled problem gets: there toppra's absolute tolerances (1e-8 on
+``s'^2``) cost less than 1e-8 of the duration (about 3e-6 / s'' measured on a straight line)."""
+_STATUS_NAMES = {0: "solved", 1: "clamped", 3: "outside the joint limits"}
 
 
 @dataclass(frozen=True)
@@ -62,7 +72,7 @@ class Trajectory:
     joint_angles : (K, n) float64
         Joint angles ``theta`` at each sample, radians, continuous (unwrapped) along the motion:
         at the planned points they equal the plan's joint angles up to multiples of 2 pi (the
-        first exactly).
+        first exactly; a pose merged into its twin, that twin's).
     joint_velocities : (K, n) float64
         ``d theta / dt``, rad/s; zero at the first and last sample.
     joint_accelerations : (K, n) float64
@@ -70,7 +80,7 @@ class Trajectory:
         time-optimal law jumps; at the last sample, the value just before it).
     waypoints : (M,) int64
         ``times[waypoints[i]]`` is when the arm is at the plan's point ``i``; consecutive equal
-        poses share a sample.
+        poses (to rounding) share a sample.
     """
 
     times: np.ndarray
@@ -114,6 +124,7 @@ def retime(
     max_velocity: Any,
     max_acceleration: Any,
     dt: float | None = None,
+    allow_status: Any = (0, 1),
 ) -> Trajectory:
     """The time-optimal motion through every pose of ``plan``, from rest to rest.
 
@@ -122,7 +133,8 @@ def retime(
     plan : Plan or (M, n) array of link angles
         A plan from :meth:`PlanarArm.plan` (its ``link_angles``), or link angles, radians.
         Every row must be a pose: a plan with unreachable points (NaN rows, status 2) is
-        refused; plan with ``unreachable="clamp"`` or drop those points.
+        refused; plan with ``unreachable="clamp"`` or drop those points. Poses within rounding
+        of the previous one (64 ulps of the angles or of the path length) are that pose again.
     max_velocity, max_acceleration : float or (n,) float
         Limits on each joint's speed (rad/s) and acceleration (rad/s^2): one for all joints or
         one per joint, each finite and > 0.
@@ -130,6 +142,9 @@ def retime(
         None: one sample per planned point (``times[waypoints]`` is all of ``times``). A
         number > 0: a sample every ``dt`` seconds from 0, the end, and every planned point
         (so each planned point is still a sample of its own).
+    allow_status : collection of {0, 1, 3}
+        The statuses a Plan's points may have (default solved or clamped): a point outside the
+        joint limits (status 3) is refused unless 3 is in it. Not checked for arrays.
 
     Returns
     -------
@@ -138,7 +153,9 @@ def retime(
     Raises
     ------
     InvalidInputError
-        A NaN or infinite row, a limit that is not a finite number > 0, a bad ``dt``.
+        A NaN or infinite row, a point whose status is not allowed, a limit that is not a finite
+        number > 0, limits so far apart for this motion (``v^2 / (a L)`` under about 2^-100)
+        that floating point cannot time it, a bad ``dt`` or ``allow_status``.
     ShapeError
         Link angles that are not (M, n), limits that are neither a number nor (n,).
     ImportError
@@ -155,24 +172,23 @@ def retime(
     >>> bool(np.all(np.abs(traj.joint_velocities) <= 1.0))
     True
     """
-    q = _link_angles(plan)
+    q = _link_angles(plan, allow_status)
     m, n = q.shape
     vmax = _limits("max_velocity", max_velocity, n)
     amax = _limits("max_acceleration", max_acceleration, n)
     step = _step(dt)
     theta = _unwrapped(to_joint_angles(q))
-    # Consecutive equal poses are one point of the spline (its parameter must increase).
-    chord = np.linalg.norm(np.diff(theta, axis=0), axis=1)
-    keep = np.concatenate([[True], chord > 0])
+    keep = _distinct(theta)
     knots = theta[keep]
     point = np.cumsum(keep) - 1  # which kept knot each planned point is
     if len(knots) == 1:  # nothing moves: one sample, at rest
-        law = _TimeLaw.at_rest(knots[0])
+        law = TimeLaw.at_rest(knots[0])
         return _sampled(law, np.zeros(1), np.zeros(1, dtype=np.int64), point)
-    length = np.concatenate([[0.0], np.cumsum(chord[keep[1:]])])
+    chord = np.linalg.norm(np.diff(knots, axis=0), axis=1)
+    length = np.concatenate([[0.0], np.cumsum(chord)])
     s_knots = length / length[-1]
     s_knots[-1] = 1.0
-    law = _time_law(s_knots, knots, vmax, amax)
+    law = time_law(s_knots, knots, vmax, amax, _time_exponent(length[-1], vmax, amax))
     if step is None:
         times, knot_sample = law.knot_times, np.arange(len(knots))
     else:
@@ -180,7 +196,48 @@ def retime(
     return _sampled(law, times, knot_sample, point)
 
 
-def _link_angles(plan: Any) -> np.ndarray:
+def _distinct(theta: np.ndarray) -> np.ndarray:
+    """Which poses are knots of the spline: each one farther than the merge tolerance
+    (``_MERGE_ULPS``) from the last knot; the others are that knot's pose again."""
+    steps = np.linalg.norm(np.diff(theta, axis=0), axis=1)
+    scale = max(float(np.abs(theta).max()), float(steps.sum()) if len(steps) else 0.0)
+    tol = _MERGE_ULPS * np.finfo(np.float64).eps * scale
+    keep = np.ones(len(theta), dtype=bool)
+    last = theta[0]
+    for i in range(1, len(theta)):  # against the last knot, so that no creep is lost
+        if np.linalg.norm(theta[i] - last) <= tol:
+            keep[i] = False
+        else:
+            last = theta[i]
+    return keep
+
+
+def _time_exponent(length: float, vmax: np.ndarray, amax: np.ndarray) -> int:
+    """The power of two, as time unit, that puts toppra's path speeds in ``_SPEED_RANGE``: 0
+    (seconds) when they are in it already, so that ordinary limits are solved as given.
+
+    With ``s`` the path length scaled to [0, 1], the limits allow about ``s'^2 = (v / L)^2`` and
+    ``s'' = a / L`` (L the joint-space length, v and a the smallest limits); a time unit of
+    2^k s multiplies both by 2^(2k). Computed in log2, so that no ratio overflows."""
+    log_length = math.log2(length)
+    log_u = math.log2(float(amax.min())) - log_length
+    log_x = min(2 * (math.log2(float(vmax.min())) - log_length), log_u + 1)
+    lowest, highest = _SPEED_RANGE
+    k_min, k_max = math.ceil((lowest - log_x) / 2), math.floor((highest - log_u) / 2)
+    if k_min > k_max:
+        raise InvalidInputError(
+            f"max_velocity: {float(vmax.min()):g} rad/s is too slow next to max_acceleration "
+            f"{float(amax.min()):g} rad/s^2 on this {length:.3g} rad motion: speeding up would "
+            f"take a 2^{log_x - log_u:.0f} part of it, below what floating point resolves",
+            "max_velocity",
+        )
+    if k_min <= 0 <= k_max:
+        return 0
+    return min(max(math.floor((_SPEED_TARGET - log_u) / 2), k_min), k_max)
+
+
+def _link_angles(plan: Any, allow_status: Any) -> np.ndarray:
+    allowed = _allowed(allow_status)
     q = getattr(plan, "link_angles", plan)
     name = "plan" if hasattr(plan, "link_angles") else "link_angles"
     q = as_float_array(name, q)
@@ -192,9 +249,39 @@ def _link_angles(plan: Any) -> np.ndarray:
         what = "NaN (an unreachable point)" if np.isnan(q[k]).any() else "not finite"
         raise InvalidInputError(
             f"{name}: row {k} is {what}; retime needs a pose at every point: plan with "
-            "unreachable='clamp', or drop the unreachable points"
+            "unreachable='clamp', or drop the unreachable points",
+            name,
+            (k,),
         )
+    status = getattr(plan, "status", None)
+    if status is not None:
+        bad = ~np.isin(status, allowed)
+        if bad.any():
+            k = int(np.argmax(bad))
+            code = int(status[k])
+            raise InvalidInputError(
+                f"plan: point {k} has status {code} ({_STATUS_NAMES.get(code, 'unknown')}); "
+                f"pass allow_status={tuple(sorted({*allowed, code}))} to time it anyway",
+                "plan",
+                (k,),
+                code,
+            )
     return q
+
+
+def _allowed(allow_status: Any) -> tuple[int, ...]:
+    """The allowed status codes: some of 0, 1 and 3 (status 2 rows are NaN: never a pose)."""
+    try:
+        codes = None if isinstance(allow_status, str) else list(allow_status)
+    except TypeError:
+        codes = None
+    if codes is None or any(isinstance(c, bool) or c not in _STATUS_NAMES for c in codes):
+        raise InvalidInputError(
+            f"allow_status: expected some of the status codes 0, 1, 3 (status 2 rows are NaN "
+            f"and can never be timed), got {allow_status!r}",
+            "allow_status",
+        )
+    return tuple(int(c) for c in codes)
 
 
 def _limits(name: str, value: Any, n: int) -> np.ndarray:
@@ -228,130 +315,6 @@ def _unwrapped(theta: np.ndarray) -> np.ndarray:
     turns = -np.floor((np.diff(theta, axis=0) + np.pi) / (2 * np.pi))
     shift = np.concatenate([np.zeros((1, theta.shape[1])), np.cumsum(turns, axis=0)])
     return theta + 2 * np.pi * shift
-
-
-def _toppra():
-    try:
-        import toppra
-        import toppra.algorithm
-        import toppra.constraint
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError("planarik.retime needs toppra: pip install 'planarik[timing]'") from exc
-    return toppra
-
-
-def _time_law(s_knots, knots, vmax, amax) -> _TimeLaw:
-    ta = _toppra()
-    path = ta.SplineInterpolator(s_knots, knots)
-    pieces = len(s_knots) - 1
-    per_piece = max(1, math.ceil(GRID_POINTS / pieces))
-    frac = np.arange(per_piece) / per_piece
-    grid = (s_knots[:-1, None] + np.diff(s_knots)[:, None] * frac).ravel()
-    grid = np.append(grid, 1.0)
-    velocity = ta.constraint.JointVelocityConstraint(vmax)
-    acceleration = ta.constraint.JointAccelerationConstraint(
-        amax, discretization_scheme=ta.constraint.DiscretizationType.Interpolation
-    )
-    instance = ta.algorithm.TOPPRA(
-        [velocity, acceleration],
-        path,
-        gridpoints=grid,
-        solver_wrapper="seidel",
-        parametrizer="ParametrizeConstAccel",
-    )
-    _, sd, _ = instance.compute_parameterization(0.0, 0.0)
-    code = instance.problem_data.return_code
-    if sd is None or code != ta.algorithm.ParameterizationReturnCode.Ok or np.isnan(sd).any():
-        raise PlanarikError(f"retime: toppra found no time law for this path ({code})")
-    sd = np.maximum(np.asarray(sd, dtype=np.float64), 0.0)
-    sd[0] = sd[-1] = 0.0  # from rest to rest, exactly
-    knot_index = np.arange(len(s_knots)) * per_piece
-    return _TimeLaw(path.cspl, grid, sd, knot_index, knots, vmax, amax)
-
-
-class _TimeLaw:
-    """``theta(s(t))`` with ``s(t)`` piecewise quadratic (constant ``s''`` per grid interval),
-    stretched in time by ``scale`` so that it stays within the limits everywhere."""
-
-    def __init__(self, spline, grid, sd, knot_index, knots, vmax, amax):
-        self.spline, self.grid, self.sd = spline, grid, sd
-        self.knots, self.knot_index = knots, knot_index
-        ds = np.diff(grid)
-        x = sd**2
-        self.u = (x[1:] - x[:-1]) / (2 * ds)  # s'' on each grid interval
-        self.t_grid = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
-        self.scale = self._stretch(ds, x, vmax, amax) * (1 + _TIME_MARGIN)
-        self.knot_times = self.scale * self.t_grid[knot_index]
-        self.knot_times[0] = 0.0
-
-    @classmethod
-    def at_rest(cls, pose):
-        law = cls.__new__(cls)
-        law.knots = pose[None, :]
-        law.knot_times = np.zeros(1)
-        law.scale = 1.0
-        law.spline = None
-        return law
-
-    def _stretch(self, ds, x, vmax, amax) -> float:
-        """The smallest time stretch (>= 1) that brings the exact maxima within the limits.
-
-        On grid interval ``[s_i, s_i + w_max]``: ``s'^2 = x_i + 2 u_i w`` and the spline's
-        ``theta'(s_i + w) = d1 + d2 w + d3 w^2 / 2``, so the acceleration
-        ``theta'' s'^2 + theta' s''`` is the quadratic ``a0 + a1 w + a2 w^2``; the speed is
-        extreme at the ends and where the acceleration is zero.
-        """
-        s0 = self.grid[:-1]
-        d1, d2, d3 = (self.spline(s0, k) for k in (1, 2, 3))
-        xi, u, w_max = x[:-1, None], self.u[:, None], ds[:, None]
-        a0 = d2 * xi + d1 * u
-        a1 = d3 * xi + 3 * u * d2
-        a2 = 2.5 * u * d3
-        candidates = [np.zeros_like(a0), np.broadcast_to(w_max, a0.shape)]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            vertex = -a1 / (2 * a2)
-            disc = np.sqrt(a1 * a1 - 4 * a0 * a2)
-            roots = [(-a1 + disc) / (2 * a2), (-a1 - disc) / (2 * a2), -a0 / a1]
-        inside = [np.where((w > 0) & (w < w_max), w, 0.0) for w in (vertex, *roots)]
-        accel_peak = np.max([np.abs(a0 + a1 * w + a2 * w * w) for w in (*candidates, inside[0])], 0)
-        speed = [
-            np.abs(d1 + d2 * w + 0.5 * d3 * w * w) * np.sqrt(np.maximum(xi + 2 * u * w, 0.0))
-            for w in (*candidates, *inside[1:])
-        ]
-        speed_peak = np.max(speed, 0)
-        ratio_v = float(np.max(speed_peak / vmax))
-        ratio_a = float(np.max(accel_peak / amax))
-        return max(1.0, ratio_v, math.sqrt(ratio_a))
-
-    def __call__(self, times: np.ndarray):
-        if self.spline is None:
-            zeros = np.zeros((len(times), self.knots.shape[1]))
-            return np.broadcast_to(self.knots, zeros.shape).copy(), zeros, zeros.copy()
-        tu = np.clip(times, 0.0, self.knot_times[-1]) / self.scale
-        last = len(self.u) - 1
-        i = np.clip(np.searchsorted(self.t_grid, tu, side="right") - 1, 0, last)
-        h = tu - self.t_grid[i]
-        sd0, u = self.sd[i], self.u[i]
-        s = np.clip(self.grid[i] + h * sd0 + 0.5 * h * h * u, self.grid[i], self.grid[i + 1])
-        sdot = np.maximum(sd0 + h * u, 0.0)
-        end = times >= self.knot_times[-1]  # at rest at the end, exactly
-        s[end], sdot[end] = self.grid[-1], 0.0
-        return self._state(s, sdot, u)
-
-    def at_knots(self):
-        """The state at the knots themselves, exactly: the planned poses, at their speed."""
-        g = self.knot_index
-        u = self.u[np.minimum(g, len(self.u) - 1)]  # the last knot: the value just before it
-        _, velocity, accel = self._state(self.grid[g], self.sd[g], u)
-        return self.knots.copy(), velocity, accel
-
-    def _state(self, s, sdot, u):
-        theta = self.spline(s)
-        d1, d2 = self.spline(s, 1), self.spline(s, 2)
-        k = self.scale
-        velocity = d1 * (sdot / k)[:, None]
-        accel = (d2 * (sdot * sdot)[:, None] + d1 * u[:, None]) / (k * k)
-        return theta, velocity, accel
 
 
 def _grid(knot_times: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:

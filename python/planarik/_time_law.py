@@ -1,0 +1,146 @@
+"""The time law behind :func:`planarik.retime`: toppra's TOPP-RA on the joint spline, then the
+exact maxima of that law and the stretch that keeps it within the limits (see timing.py)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import PlanarikError
+
+GRID_POINTS = 2000
+"""About how many grid points toppra's TOPP-RA gets for a path (at least one per spline piece)."""
+_TIME_MARGIN = 1e-12
+"""Relative time added on top of the exact stretch, so that rounding cannot put a sample above a
+limit."""
+
+
+def _toppra():
+    try:
+        import toppra
+        import toppra.algorithm
+        import toppra.constraint
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError("planarik.retime needs toppra: pip install 'planarik[timing]'") from exc
+    return toppra
+
+
+def time_law(s_knots, knots, vmax, amax, time_exponent=0) -> TimeLaw:
+    """The law through ``knots`` at ``s_knots``; toppra solves it in time units of
+    ``2^time_exponent`` s (limits scaled exactly by powers of two), to keep its path speeds in
+    the range where its fixed tolerances and caps are right."""
+    ta = _toppra()
+    vmax = np.ldexp(vmax, time_exponent)
+    amax = np.ldexp(amax, 2 * time_exponent)
+    path = ta.SplineInterpolator(s_knots, knots)
+    pieces = len(s_knots) - 1
+    per_piece = max(1, math.ceil(GRID_POINTS / pieces))
+    frac = np.arange(per_piece) / per_piece
+    grid = (s_knots[:-1, None] + np.diff(s_knots)[:, None] * frac).ravel()
+    grid = np.append(grid, 1.0)
+    velocity = ta.constraint.JointVelocityConstraint(vmax)
+    acceleration = ta.constraint.JointAccelerationConstraint(
+        amax, discretization_scheme=ta.constraint.DiscretizationType.Interpolation
+    )
+    instance = ta.algorithm.TOPPRA(
+        [velocity, acceleration],
+        path,
+        gridpoints=grid,
+        solver_wrapper="seidel",
+        parametrizer="ParametrizeConstAccel",
+    )
+    _, sd, _ = instance.compute_parameterization(0.0, 0.0)
+    code = instance.problem_data.return_code
+    if sd is None or code != ta.algorithm.ParameterizationReturnCode.Ok or np.isnan(sd).any():
+        raise PlanarikError(f"retime: toppra found no time law for this path ({code})")
+    sd = np.maximum(np.asarray(sd, dtype=np.float64), 0.0)
+    sd[0] = sd[-1] = 0.0  # from rest to rest, exactly
+    knot_index = np.arange(len(s_knots)) * per_piece
+    return TimeLaw(path.cspl, grid, sd, knot_index, knots, vmax, amax, time_exponent)
+
+
+class TimeLaw:
+    """``theta(s(t))`` with ``s(t)`` piecewise quadratic (constant ``s''`` per grid interval),
+    stretched in time by ``scale`` so that it stays within the limits everywhere."""
+
+    def __init__(self, spline, grid, sd, knot_index, knots, vmax, amax, time_exponent=0):
+        self.spline, self.grid, self.sd = spline, grid, sd
+        self.knots, self.knot_index = knots, knot_index
+        ds = np.diff(grid)
+        x = sd**2
+        self.u = (x[1:] - x[:-1]) / (2 * ds)  # s'' on each grid interval
+        self.t_grid = np.concatenate([[0.0], np.cumsum(2 * ds / (sd[:-1] + sd[1:]))])
+        stretch = self._stretch(ds, x, vmax, amax) * (1 + _TIME_MARGIN)
+        self.scale = math.ldexp(stretch, time_exponent)  # seconds per time unit of toppra's
+        self.knot_times = self.scale * self.t_grid[knot_index]
+        self.knot_times[0] = 0.0
+
+    @classmethod
+    def at_rest(cls, pose):
+        law = cls.__new__(cls)
+        law.knots = pose[None, :]
+        law.knot_times = np.zeros(1)
+        law.scale = 1.0
+        law.spline = None
+        return law
+
+    def _stretch(self, ds, x, vmax, amax) -> float:
+        """The smallest time stretch (>= 1) that brings the exact maxima within the limits.
+
+        On grid interval ``[s_i, s_i + w_max]``: ``s'^2 = x_i + 2 u_i w`` and the spline's
+        ``theta'(s_i + w) = d1 + d2 w + d3 w^2 / 2``, so the acceleration
+        ``theta'' s'^2 + theta' s''`` is the quadratic ``a0 + a1 w + a2 w^2``; the speed is
+        extreme at the ends and where the acceleration is zero.
+        """
+        s0 = self.grid[:-1]
+        d1, d2, d3 = (self.spline(s0, k) for k in (1, 2, 3))
+        xi, u, w_max = x[:-1, None], self.u[:, None], ds[:, None]
+        a0 = d2 * xi + d1 * u
+        a1 = d3 * xi + 3 * u * d2
+        a2 = 2.5 * u * d3
+        candidates = [np.zeros_like(a0), np.broadcast_to(w_max, a0.shape)]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            vertex = -a1 / (2 * a2)
+            disc = np.sqrt(a1 * a1 - 4 * a0 * a2)
+            roots = [(-a1 + disc) / (2 * a2), (-a1 - disc) / (2 * a2), -a0 / a1]
+        inside = [np.where((w > 0) & (w < w_max), w, 0.0) for w in (vertex, *roots)]
+        accel_peak = np.max([np.abs(a0 + a1 * w + a2 * w * w) for w in (*candidates, inside[0])], 0)
+        speed = [
+            np.abs(d1 + d2 * w + 0.5 * d3 * w * w) * np.sqrt(np.maximum(xi + 2 * u * w, 0.0))
+            for w in (*candidates, *inside[1:])
+        ]
+        speed_peak = np.max(speed, 0)
+        ratio_v = float(np.max(speed_peak / vmax))
+        ratio_a = float(np.max(accel_peak / amax))
+        return max(1.0, ratio_v, math.sqrt(ratio_a))
+
+    def __call__(self, times: np.ndarray):
+        if self.spline is None:
+            zeros = np.zeros((len(times), self.knots.shape[1]))
+            return np.broadcast_to(self.knots, zeros.shape).copy(), zeros, zeros.copy()
+        tu = np.clip(times, 0.0, self.knot_times[-1]) / self.scale
+        last = len(self.u) - 1
+        i = np.clip(np.searchsorted(self.t_grid, tu, side="right") - 1, 0, last)
+        h = tu - self.t_grid[i]
+        sd0, u = self.sd[i], self.u[i]
+        s = np.clip(self.grid[i] + h * sd0 + 0.5 * h * h * u, self.grid[i], self.grid[i + 1])
+        sdot = np.maximum(sd0 + h * u, 0.0)
+        end = times >= self.knot_times[-1]  # at rest at the end, exactly
+        s[end], sdot[end] = self.grid[-1], 0.0
+        return self._state(s, sdot, u)
+
+    def at_knots(self):
+        """The state at the knots themselves, exactly: the planned poses, at their speed."""
+        g = self.knot_index
+        u = self.u[np.minimum(g, len(self.u) - 1)]  # the last knot: the value just before it
+        _, velocity, accel = self._state(self.grid[g], self.sd[g], u)
+        return self.knots.copy(), velocity, accel
+
+    def _state(self, s, sdot, u):
+        theta = self.spline(s)
+        d1, d2 = self.spline(s, 1), self.spline(s, 2)
+        k = self.scale
+        velocity = d1 * (sdot / k)[:, None]
+        accel = (d2 * (sdot * sdot)[:, None] + d1 * u[:, None]) / (k * k)
+        return theta, velocity, accel

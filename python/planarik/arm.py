@@ -8,6 +8,7 @@ call is what matters); batches release the GIL and run on all cores.
 
 from __future__ import annotations
 
+import functools
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -89,9 +90,6 @@ class PlanarArm:
             as_float_array("lengths", lengths),
             None if limits is None else as_float_array("limits", limits),
         )
-        self._lengths = _read_only(self._core.lengths)
-        core_limits = self._core.limits
-        self._limits = None if core_limits is None else _read_only(core_limits)
         self._frame: Frame | None = None
         # The module functions make an arm per call: without a frame, nothing URDF is loaded.
         if not (
@@ -105,12 +103,14 @@ class PlanarArm:
 
             self._frame = arm_frame(self.n, frame, joint_offsets, joint_signs, height, base_offset)
 
-    @property
+    # The arrays are made on first use: the module functions build an arm per call and most
+    # never read them.
+    @functools.cached_property
     def lengths(self) -> np.ndarray:
         """(n,) float64, read-only."""
-        return self._lengths
+        return _read_only(self._core.lengths)
 
-    @property
+    @functools.cached_property
     def limits(self) -> np.ndarray | None:
         """(n, 2) float64, read-only: lower and upper bounds on the joint angles, or None.
 
@@ -119,7 +119,8 @@ class PlanarArm:
         ``upper``; an infinite bound leaves that side free (the other is compared with the
         angle wrapped to (-pi, pi]).
         """
-        return self._limits
+        core_limits = self._core.limits
+        return None if core_limits is None else _read_only(core_limits)
 
     @property
     def frame(self) -> Frame | None:
@@ -151,7 +152,7 @@ class PlanarArm:
     @property
     def n(self) -> int:
         """The number of links."""
-        return len(self._lengths)
+        return self._core.n
 
     @property
     def reach(self) -> tuple[float, float]:
@@ -162,14 +163,14 @@ class PlanarArm:
         # The call that builds this arm again: the lengths and every option not at its default.
         offsets, signs, base_offset = self.joint_offsets, self.joint_signs, self.base_offset
         options = {
-            "limits": None if self._limits is None else self._limits.tolist(),
+            "limits": None if self.limits is None else self.limits.tolist(),
             "joint_offsets": offsets.tolist() if offsets.any() else None,
             "joint_signs": None if (signs == 1).all() else signs.tolist(),
             "height": None if self.height == 0 else self.height,
             "base_offset": base_offset.tolist() if base_offset.any() else None,
         }
         shown = "".join(f", {k}={v!r}" for k, v in options.items() if v is not None)
-        return f"PlanarArm({self._lengths.tolist()}{shown})"
+        return f"PlanarArm({self.lengths.tolist()}{shown})"
 
     def forward_kinematics(self, q: np.ndarray, *, threads: int | None = None) -> np.ndarray:
         """Joint points ``(..., n + 1, 2)``, base first, of link angles ``q`` ``(..., n)``
@@ -351,7 +352,7 @@ class PlanarArm:
         solved = status != STATUS_UNREACHABLE
         if solved.any():
             points[solved] = self.forward_kinematics(q[solved])
-        return Plan(self._lengths, path.copy(), q, points, m, status, seeding)
+        return Plan(self.lengths, path.copy(), q, points, m, status, seeding)
 
     @classmethod
     def from_urdf(

@@ -279,9 +279,12 @@ pub(super) fn ascend(
         has_last = true;
         theta.copy_from_slice(&work.trial);
         std::mem::swap(&mut work.g, &mut work.g_trial);
-        if let Some((k, at)) = blocking {
-            if step >= at {
-                work.held[k] = true; // it reached its bound: hold it there
+        if let (Some((k, at)), Some(b)) = (blocking, bounds) {
+            // It reached its bound: hold it there. Unless the sweep that mapped the step back
+            // onto the target moved it off again (it bends the joints a little): held off its
+            // bound it would be frozen inside its range, where no multiplier lets it go.
+            if step >= at && b.side(k, theta[k]) != 0 {
+                work.held[k] = true;
                 (work.pairs, has_last) = (0, false);
             }
         }

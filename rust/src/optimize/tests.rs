@@ -566,27 +566,36 @@ fn an_ascent_on_a_free_arm_ends_where_the_gradient_along_the_self_motion_vanishe
     }
 }
 
-#[test]
-#[ignore = "fails: the ascent holds a joint the sweep then moved off its bound (never let go), \
-            and gives up where the sweep folds a sub-chain straight"]
-fn an_ascent_with_limits_or_the_link_measure_ends_at_a_kkt_point() {
-    // Measured when written: 7 of 30 limited joint-measure ascents, 6 of 30 free and 26 of 30
-    // limited link-measure ones end with |Pg| of 1e-2 to 2e-1. The limited ones hold a joint
-    // off its bound (by 2e-6 to 0.6 rad: the sweep that maps a step back moved it after it was
-    // held, and `let_go` only frees joints on a bound); most free ones have a sub-chain folded
-    // exactly straight (theta_k = 0.0). An ascent started again from such an end climbs on.
-    let mut on_bounds = 0;
-    for (wrt, limited) in [(Wrt::Joint, true), (Wrt::Link, false), (Wrt::Link, true)] {
-        let (ends, bounded) = ascents(wrt, limited, 67);
-        on_bounds += bounded;
-        for (i, &(stationary, inward)) in ends.iter().enumerate() {
-            let what = format!("{wrt:?} limited={limited}, ascent {i}");
-            assert!(stationary <= OPTIMAL, "{what}: |Pg| = {stationary:e}");
-            assert!(
-                inward <= OPTIMAL,
-                "{what}: a joint on a bound pulled in by {inward:e}"
-            );
-        }
+/// Every ascent of `wrt` (`limited` or not) ends at a KKT point: stationary along the
+/// self-motion, no joint on a bound pulled inward; how many ended on a bound.
+fn every_ascent_ends_at_a_kkt_point(wrt: Wrt, limited: bool) -> usize {
+    let (ends, on_bounds) = ascents(wrt, limited, 67);
+    assert!(ends.len() >= 20, "only {} ascents to check", ends.len());
+    for (i, &(stationary, inward)) in ends.iter().enumerate() {
+        let what = format!("{wrt:?} limited={limited}, ascent {i}");
+        assert!(stationary <= OPTIMAL, "{what}: |Pg| = {stationary:e}");
+        assert!(
+            inward <= OPTIMAL,
+            "{what}: a joint on a bound pulled in by {inward:e}"
+        );
     }
+    on_bounds
+}
+
+#[test]
+fn an_ascent_with_limits_ends_at_a_kkt_point() {
+    // Once failed for 7 of 30: a joint held when a step reached its bound, then moved off it by
+    // the sweep that maps the step back onto the target (by 2e-6 to 0.6 rad), stayed held
+    // inside its range, where no multiplier lets it go. Now a joint is held only on its bound.
+    let on_bounds = every_ascent_ends_at_a_kkt_point(Wrt::Joint, true);
     assert!(on_bounds >= 5, "only {on_bounds} ascents ended on a bound");
+}
+
+#[test]
+#[ignore = "fails for 6 of 30 free and 6 of 30 limited ascents (|Pg| up to 6e-2): they stop \
+            where the sweep folds a sub-chain exactly straight (theta_k = 0.0) and maps every \
+            nearby trial back onto the fold"]
+fn an_ascent_for_the_link_measure_ends_at_a_kkt_point() {
+    every_ascent_ends_at_a_kkt_point(Wrt::Link, false);
+    every_ascent_ends_at_a_kkt_point(Wrt::Link, true);
 }

@@ -10,6 +10,7 @@ cannot be cut short.
 from __future__ import annotations
 
 import argparse
+import re
 import signal
 import sys
 import threading
@@ -44,13 +45,68 @@ def main(argv: Sequence[str] | None = None) -> int:
     previous = None
     try:
         previous = _catch_sigint_once()
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        args = parser.parse_args(
+            join_negative_values(parser, sys.argv[1:] if argv is None else argv)
+        )
         return int(args.func(args))
     except KeyboardInterrupt:
         return interrupted()
     finally:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
+
+
+# A value that starts with a minus sign: a number (-2, -.5, -1e3, -inf, -nan) and whatever follows
+# it (-180:180,..., -2,5). argparse takes such a word for an option unless it is a plain number.
+_NEGATIVE_VALUE = re.compile(r"-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+def join_negative_values(parser: argparse.ArgumentParser, argv: Sequence[str]) -> list[str]:
+    """``argv`` with each ``--option -VALUE`` of an option that takes one value written
+    ``--option=-VALUE``, so ``--limits-deg -180:180,...`` means what ``--limits-deg=-180:180,...``
+    means. Only a VALUE that starts with a minus sign and a number (``-inf`` too) is joined, and
+    never a word that is itself an option; nothing after ``--`` is touched."""
+    takes_value, options = _option_strings(parser)
+    words = list(argv)
+    joined: list[str] = []
+    i = 0
+    while i < len(words):
+        word = words[i]
+        if word == "--":
+            joined.extend(words[i:])
+            break
+        after = words[i + 1] if i + 1 < len(words) else None
+        if (
+            word in takes_value
+            and after is not None
+            and _NEGATIVE_VALUE.match(after)
+            and after not in options
+        ):
+            joined.append(f"{word}={after}")
+            i += 2
+        else:
+            joined.append(word)
+            i += 1
+    return joined
+
+
+def _option_strings(parser):
+    """(the long options that take one value, every option string) of ``parser`` and its
+    subcommands. argparse lists them only in its ``_actions`` (private, but unchanged since
+    Python 2.7)."""
+    takes_value, options = set(), set()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                sub_value, sub_options = _option_strings(sub)
+                takes_value |= sub_value
+                options |= sub_options
+            continue
+        options.update(action.option_strings)
+        if action.nargs is None:  # exactly one value (store_true and friends have nargs=0)
+            takes_value.update(s for s in action.option_strings if s.startswith("--"))
+    return takes_value, options
 
 
 def _catch_sigint_once():

@@ -76,10 +76,10 @@ def positive_int(text):
 def load_array(filename, name, key=None):
     """Read a numeric array from ``.npy`` (memory-mapped), ``.npz`` or ``.csv``.
 
-    For ``.npz`` the array named ``key`` is used if present, else the first one. A ``.csv`` may
-    start with one header line that is not numeric (``x,y``); every other line is a row of
-    numbers or an error naming the line (see :func:`_load_csv`). Raises InputFileError naming
-    ``name`` and the file.
+    For ``.npz`` the array named ``key`` is used, or the only one; an archive of several arrays
+    without ``key`` is an error naming the arrays it has. A ``.csv`` may start with one header
+    line that is not numeric (``x,y``); every other line is a row of numbers or an error naming
+    the line (see :func:`_load_csv`). Raises InputFileError naming ``name`` and the file.
     """
     path = Path(filename)
     what = f"{name} file {filename}"
@@ -122,13 +122,20 @@ def _load_npz(path, key, what):
         if not isinstance(archive, np.lib.npyio.NpzFile):
             raise InputFileError(f"{what} is not an .npz archive (a .npy file?)")
         with archive:
-            return _first_or_named(archive, key, what)
+            return _named_or_only(archive, key, what)
 
 
-def _first_or_named(archive, key, what):
-    if not archive.files:
+def _named_or_only(archive, key, what):
+    """The array named ``key``, or the archive's only array; any other archive is refused
+    (taking its first array would solve data the user never meant)."""
+    names = archive.files
+    if not names:
         raise InputFileError(f"{what} holds no arrays")
-    return archive[key if key in archive.files else archive.files[0]]
+    if key in names or len(names) == 1:
+        return archive[key if key in names else names[0]]
+    held = ", ".join(repr(name) for name in names)
+    missing = "which array?" if key is None else f"no array {key!r};"
+    raise InputFileError(f"{what}: {missing} it has {held}")
 
 
 def _load_csv(path, what):

@@ -54,8 +54,9 @@ def register(subparsers) -> argparse.ArgumentParser:
             "for --waypoints (starts at the first waypoint) and --circle (starts at the point of "
             "the circle in the direction of the end effector)."
         ),
-        epilog="Give negative numbers with '=', e.g. --to=-2,5, --q0=-1.5,0.3,0.2 or "
-        "--limits-deg=-inf:inf,-100:100,-100:100.",
+        epilog="A value may start with a minus sign: --to -2,5, --q0 -1.5,0.3,0.2, --slope -1, "
+        "--limits-deg -180:180,-100:100,-100:100 or -inf:inf,... (the --option=value spelling "
+        "works too).",
     )
     p.add_argument("--lengths", type=float_list, required=True, metavar="L1,L2,...")
     q0 = p.add_mutually_exclusive_group(required=True)

@@ -10,14 +10,19 @@ output). The timeouts only guard against a hang.
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
+import sysconfig
 import textwrap
+import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+import planarik_cli
 
 pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
 
@@ -243,3 +248,158 @@ def test_ctrl_c_while_the_planarik_script_imports_planarik(tmp_path):
     status, _, err = _interrupt_when_ready([sys.executable, "-c", ENTRY_CHILD], tmp_path)
     _assert_interrupted(status, err)
     assert _files(tmp_path) == []
+
+
+# A second Ctrl-C while the first one, which came during the import of planarik, is being
+# handled: the child announces "writing" when planarik_cli starts to write "interrupted" and
+# waits there until the test, having sent the second SIGINT, creates the file FLAG.
+DOUBLE_CHILD = textwrap.dedent(
+    """
+    import importlib.abc, os, signal, sys, time
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    flag = sys.argv[1]
+
+    class HoldUp(importlib.abc.MetaPathFinder):
+        def find_spec(self, name, path=None, target=None):
+            if name == "planarik.errors":  # planarik's __init__ is running
+                print("ready", flush=True)
+                time.sleep(600)  # the first SIGINT ends this
+            return None
+
+    class SlowStderr:
+        def write(self, text):
+            print("writing", flush=True)
+            while not os.path.exists(flag):  # the second SIGINT arrives in here
+                time.sleep(0.01)
+            return sys.__stderr__.write(text)
+
+        def flush(self):
+            sys.__stderr__.flush()
+
+    import planarik_cli
+    say_interrupted = planarik_cli.interrupted
+
+    def interrupted():
+        sys.stderr = SlowStderr()
+        return say_interrupted()
+
+    planarik_cli.interrupted = interrupted
+    sys.meta_path.insert(0, HoldUp())
+    sys.argv = ["planarik", "paper", "--out", "figs"]
+    sys.exit(planarik_cli.main())
+    """
+)
+
+
+def test_a_second_ctrl_c_while_the_script_handles_an_early_one_is_ignored(tmp_path):
+    flag = tmp_path / "flag"
+    child = subprocess.Popen(
+        [sys.executable, "-c", DOUBLE_CHILD, str(flag)],
+        cwd=tmp_path,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        for expected in ("ready\n", "writing\n"):
+            line = child.stdout.readline()
+            assert line == expected, (line, child.stderr.read() if not line else "")
+            child.send_signal(signal.SIGINT)
+        flag.touch()
+        _, err = child.communicate(timeout=HANG_GUARD)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()
+    _assert_interrupted(child.returncode, err)
+    assert _files(tmp_path) == ["flag"]
+
+
+def _installed_script():
+    script = shutil.which("planarik", path=sysconfig.get_path("scripts"))
+    if script is None:
+        pytest.skip("the planarik script is not installed in this environment")
+    return script
+
+
+# Once the first line of planarik_cli has run, Ctrl-C always ends with "interrupted" and 130.
+# Before that, Python is starting up (the first few milliseconds: SIGINT, not yet handled, ends
+# the process at once and silently), running its site module, or running the lines the
+# installer wrote into the script (`import re`, finding and loading planarik_cli), which
+# planarik cannot change: a traceback there is Python's, and has no frame in planarik's files.
+@pytest.mark.parametrize("delay_ms", [0, 5, 10, 20, 50, 100, 200])
+def test_ctrl_c_at_any_early_moment_of_the_planarik_script(tmp_path, delay_ms):
+    package_root = Path(planarik_cli.__file__).resolve().parent.parent  # this checkout
+    env = {**os.environ, "PYTHONPATH": str(package_root)}
+    argv = [_installed_script(), "plan", "--lengths", "1,1", "--q0", "0.1,0.2", "--to", "1,1"]
+    for _ in range(3):
+        child = subprocess.Popen(
+            [*argv, "--out", "plan.npz"],
+            cwd=tmp_path,
+            env=env,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        time.sleep(delay_ms / 1000)  # when to interrupt, not a bound on anything
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=HANG_GUARD)
+        status = child.returncode
+        if "Traceback" in err:  # Python's, before any line of planarik's has run
+            for package in ("planarik", "planarik_cli"):  # no frame in a file of planarik's
+                assert f"{os.sep}{package}{os.sep}" not in err, err
+        elif status == -signal.SIGINT:  # before Python handles SIGINT, or after the run,
+            assert err in ("", "wrote plan.npz\n"), err  # as Python exits: ended by the signal
+        elif status != 0:
+            assert (status, err) == (130, "interrupted\n")
+        assert _files(tmp_path) in ([], ["plan.npz"])  # no partial or temporary file
+        (tmp_path / "plan.npz").unlink(missing_ok=True)
+
+
+# C code that imports a module turns a KeyboardInterrupt into an ImportError (NumPy's, importing
+# datetime: "PyCapsule_Import could not import module"). The child holds up the import of
+# MODULE and, when the SIGINT ends the wait, raises ImportError as that C code does.
+CONVERTING_CHILD = textwrap.dedent(
+    """
+    import importlib.abc, signal, sys, time
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    module, how, argv = sys.argv[1], sys.argv[2], sys.argv[3:]
+
+    class HoldUp(importlib.abc.MetaPathFinder):
+        def find_spec(self, name, path=None, target=None):
+            if name == module:
+                try:  # from the announcement on: the SIGINT may land as soon as it is out
+                    print("ready", flush=True)
+                    time.sleep(600)  # the SIGINT ends this
+                except KeyboardInterrupt:
+                    raise ImportError(f"PyCapsule_Import could not import module {name!r}")
+            return None
+
+    sys.meta_path.insert(0, HoldUp())
+    if how == "script":
+        import planarik_cli
+        sys.argv = ["planarik", *argv]
+        sys.exit(planarik_cli.main())
+    import planarik.cli
+    sys.exit(planarik.cli.main(argv))
+    """
+)
+
+
+@pytest.mark.parametrize(
+    ("module", "how", "argv"),
+    [
+        ("planarik.errors", "script", ["paper", "--out", "figs"]),  # importing planarik
+        ("tqdm", "cli", _batch_argv("new.npz")),  # a command's own import
+        ("toppra", "cli", [*PLAN, "--max-velocity", "1", "--max-acceleration", "1"]),
+        ("matplotlib", "cli", ["paper", "--out", "figs"]),  # would skip the figures
+    ],
+)
+def test_ctrl_c_turned_into_an_import_error_is_still_an_interrupt(batch_inputs, module, how, argv):
+    before = _files(batch_inputs)
+    command = [sys.executable, "-c", CONVERTING_CHILD, module, how, *argv]
+    status, _, err = _interrupt_when_ready(command, batch_inputs)
+    _assert_interrupted(status, err)
+    assert _files(batch_inputs) == before

@@ -13,11 +13,10 @@ import argparse
 import re
 import signal
 import sys
-import threading
 from collections.abc import Sequence
 
 from planarik_cli import EXIT_INTERRUPTED as EXIT_INTERRUPTED  # re-exported: part of the API
-from planarik_cli import interrupted
+from planarik_cli import catch_sigint_once, interrupted, interrupted_by
 
 from ._core import __version__
 from .commands import batch, paper, plan
@@ -44,14 +43,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     previous = None
     try:
-        previous = _catch_sigint_once()
+        previous = catch_sigint_once()
         parser = build_parser()
         args = parser.parse_args(
             join_negative_values(parser, sys.argv[1:] if argv is None else argv)
         )
         return int(args.func(args))
-    except KeyboardInterrupt:
-        return interrupted()
+    except BaseException as exc:
+        if interrupted_by(exc):
+            return interrupted()
+        raise
     finally:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
@@ -107,27 +108,6 @@ def _option_strings(parser):
         if action.nargs is None:  # exactly one value (store_true and friends have nargs=0)
             takes_value.update(s for s in action.option_strings if s.startswith("--"))
     return takes_value, options
-
-
-def _catch_sigint_once():
-    """Make the first SIGINT raise KeyboardInterrupt and ignore any further one (so the
-    clean-up it starts runs to the end); returns the handler to restore, or None if untouched.
-
-    Only in the main thread, and only over Python's default handler (a caller's own handler,
-    or SIGINT ignored by the parent, is left alone).
-    """
-    if threading.current_thread() is not threading.main_thread():
-        return None
-    previous = signal.getsignal(signal.SIGINT)
-    if previous is not signal.default_int_handler:
-        return None
-    signal.signal(signal.SIGINT, _interrupt)
-    return previous
-
-
-def _interrupt(signum, frame):
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

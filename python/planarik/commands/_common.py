@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from planarik_cli import interrupted_by
+
 from .._files import check_writable
 from ..errors import PlanarikError
 
@@ -37,6 +39,8 @@ def guarded(command, body, args) -> int:
     try:
         return body(args)
     except (PlanarikError, ValueError, OSError) as exc:
+        if interrupted_by(exc):  # raised because of a Ctrl-C: not bad input
+            raise
         return fail(command, exc)
 
 

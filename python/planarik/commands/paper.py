@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
+from planarik_cli import interrupted_by
+
 from .. import paper
 from .._files import check_folder
 from ..angles import wrap
@@ -202,7 +204,9 @@ def _figures(ex: paper.Example, plans: dict[str, Plan], out: Path) -> None:
         import matplotlib
 
         matplotlib.use("Agg")
-    except ImportError:
+    except ImportError as exc:
+        if interrupted_by(exc):  # Ctrl-C during the import, not a missing matplotlib
+            raise
         print(
             '\nFigures skipped: matplotlib is not installed. pip install "planarik[plot]" and '
             "run again to write them.",

@@ -10,13 +10,13 @@ cannot be cut short.
 from __future__ import annotations
 
 import argparse
+import re
 import signal
 import sys
-import threading
 from collections.abc import Sequence
 
 from planarik_cli import EXIT_INTERRUPTED as EXIT_INTERRUPTED  # re-exported: part of the API
-from planarik_cli import interrupted
+from planarik_cli import catch_sigint_once, interrupted, interrupted_by
 
 from ._core import __version__
 from .commands import batch, paper, plan
@@ -43,35 +43,71 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     previous = None
     try:
-        previous = _catch_sigint_once()
-        args = build_parser().parse_args(argv)
+        previous = catch_sigint_once()
+        parser = build_parser()
+        args = parser.parse_args(
+            join_negative_values(parser, sys.argv[1:] if argv is None else argv)
+        )
         return int(args.func(args))
-    except KeyboardInterrupt:
-        return interrupted()
+    except BaseException as exc:
+        if interrupted_by(exc):
+            return interrupted()
+        raise
     finally:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
 
 
-def _catch_sigint_once():
-    """Make the first SIGINT raise KeyboardInterrupt and ignore any further one (so the
-    clean-up it starts runs to the end); returns the handler to restore, or None if untouched.
-
-    Only in the main thread, and only over Python's default handler (a caller's own handler,
-    or SIGINT ignored by the parent, is left alone).
-    """
-    if threading.current_thread() is not threading.main_thread():
-        return None
-    previous = signal.getsignal(signal.SIGINT)
-    if previous is not signal.default_int_handler:
-        return None
-    signal.signal(signal.SIGINT, _interrupt)
-    return previous
+# A value that starts with a minus sign: a number (-2, -.5, -1e3, -inf, -nan) and whatever follows
+# it (-180:180,..., -2,5). argparse takes such a word for an option unless it is a plain number.
+_NEGATIVE_VALUE = re.compile(r"-(\d|\.\d|inf|nan)", re.IGNORECASE)
 
 
-def _interrupt(signum, frame):
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    raise KeyboardInterrupt
+def join_negative_values(parser: argparse.ArgumentParser, argv: Sequence[str]) -> list[str]:
+    """``argv`` with each ``--option -VALUE`` of an option that takes one value written
+    ``--option=-VALUE``, so ``--limits-deg -180:180,...`` means what ``--limits-deg=-180:180,...``
+    means. Only a VALUE that starts with a minus sign and a number (``-inf`` too) is joined, and
+    never a word that is itself an option; nothing after ``--`` is touched."""
+    takes_value, options = _option_strings(parser)
+    words = list(argv)
+    joined: list[str] = []
+    i = 0
+    while i < len(words):
+        word = words[i]
+        if word == "--":
+            joined.extend(words[i:])
+            break
+        after = words[i + 1] if i + 1 < len(words) else None
+        if (
+            word in takes_value
+            and after is not None
+            and _NEGATIVE_VALUE.match(after)
+            and after not in options
+        ):
+            joined.append(f"{word}={after}")
+            i += 2
+        else:
+            joined.append(word)
+            i += 1
+    return joined
+
+
+def _option_strings(parser):
+    """(the long options that take one value, every option string) of ``parser`` and its
+    subcommands. argparse lists them only in its ``_actions`` (private, but unchanged since
+    Python 2.7)."""
+    takes_value, options = set(), set()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                sub_value, sub_options = _option_strings(sub)
+                takes_value |= sub_value
+                options |= sub_options
+            continue
+        options.update(action.option_strings)
+        if action.nargs is None:  # exactly one value (store_true and friends have nargs=0)
+            takes_value.update(s for s in action.option_strings if s.startswith("--"))
+    return takes_value, options
 
 
 if __name__ == "__main__":

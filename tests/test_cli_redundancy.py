@@ -175,11 +175,21 @@ def test_timing_flags_still_work_with_an_objective(tmp_path, capsys):
         (["--limits-deg=a:b,0:1,0:1,0:1,0:1"], "--limits-deg: joint 1: expected LO:HI"),
         (["--limits-deg=0:1,0:1,0:1,0:1,5"], "--limits-deg: joint 5: expected LO:HI"),
         (["--limits-deg=0:1:2,0:1,0:1,0:1,0:1"], "--limits-deg: joint 1"),
-        (["--limits-deg=10:-10,0:1,0:1,0:1,0:1"], "--limits-deg: joint 1: lower bound 10"),
-        (["--limits-deg=0:1,nan:1,0:1,0:1,0:1"], "--limits-deg: joint 2: a bound is NaN"),
+        (
+            ["--limits-deg=10:-10,0:1,0:1,0:1,0:1"],
+            "--limits-deg: joint 1, upper bound -10 deg: limits: entry [0, 1]",
+        ),
+        (
+            ["--limits-deg=0:1,nan:1,0:1,0:1,0:1"],
+            "--limits-deg: joint 2, lower bound nan deg: limits: entry [1, 0] is NaN",
+        ),
         (["--limits-deg=0:1,0:1,inf:inf,0:1,0:1"], "--limits-deg: joint 3"),
-        (["--limits-deg=0:1,0:1,0:1,-200:200,0:1"], "--limits-deg: joint 4: bounds -200:200"),
+        (
+            ["--limits-deg=0:1,0:1,0:1,-200:200,0:1"],
+            "--limits-deg: joint 4, upper bound 200 deg: limits: entry [3, 1]",
+        ),
         (["--limits-deg=,,,,"], "--limits-deg: joint 1"),
+        (["--limits-deg=0:1,-inf:-200,0:1,0:1,0:1"], "--limits-deg: joint 2, upper bound -200 deg"),
         (["--objective", "manipulability", "--starts", "0"], "--starts: expected an integer"),
         (["--objective", "manipulability", "--starts", "1025"], "--starts: expected an integer"),
         (["--objective", "manipulability", "--starts", "two"], "--starts: expected an integer"),
@@ -240,3 +250,17 @@ def test_paper_prints_the_optimised_table_beside_the_published_values(tmp_path, 
     assert rows["mean"][0] == pytest.approx(np.mean(published[0]), abs=5e-5)
     assert "sum(l^2)/2 = 23.7500" in out
     assert "every point solved within them" in out
+
+
+def test_timing_a_plan_outside_the_joint_limits_needs_its_flag(tmp_path, capsys):
+    pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
+    # +-5 deg on joints 2-5 cannot hold the paper's start pose (its joint 2 is -60 deg): every
+    # point of the limited plans is status 3.
+    flags = [*LINE, "--limits-deg=-inf:inf,-5:5,-5:5,-5:5,-5:5"]
+    timing = ["--max-velocity", "1", "--max-acceleration", "2"]
+    assert main([*flags, *timing]) == 2
+    line = _error_line(capsys)
+    assert "outside the joint limits (the first is point 0)" in line
+    assert "--time-outside-limits" in line
+    assert main([*flags, *timing, "--time-outside-limits"]) == 0
+    assert "initial+limits: timed motion" in capsys.readouterr().err

@@ -8,9 +8,11 @@ import numpy as np
 import numpy.typing as npt
 
 LIMIT_TOLERANCE: float
+MAX_STARTS: int
 __version__: str
 __all__ = [
     "LIMIT_TOLERANCE",
+    "MAX_STARTS",
     "Arm",
     "ErrorDetail",
     "Objective",

@@ -17,11 +17,12 @@ import math
 import numpy as np
 
 from .. import paths
+from .._core import MAX_STARTS
 from ..arm import PlanarArm
-from ..batch import STATUS_UNREACHABLE
 from ..compare import compare
 from ..errors import InvalidInputError, PlanarikError
 from ..objective import Objective
+from ..results import STATUS_OUTSIDE_LIMITS, STATUS_UNREACHABLE
 from ..seeding import default_seedings
 from ._common import (
     InputFileError,
@@ -37,7 +38,6 @@ from .export import check_outputs, write_outputs
 DEFAULT_STEPS = 10
 DEFAULT_FPS = 10.0
 OBJECTIVES = {"manipulability": "link", "joint-manipulability": "joint", "none": None}
-MAX_STARTS = 1024
 
 
 def register(subparsers) -> argparse.ArgumentParser:
@@ -125,6 +125,11 @@ def register(subparsers) -> argparse.ArgumentParser:
     timing.add_argument(
         "--trajectory", metavar="FILE", help="the timed trajectories as .csv, .json or .npz"
     )
+    timing.add_argument(
+        "--time-outside-limits",
+        action="store_true",
+        help="time a plan with points outside the joint limits (status 3) too; refused without",
+    )
     p.add_argument(
         "--fps",
         type=float,
@@ -147,7 +152,7 @@ def _run(args) -> int:
     start = arm.end_effector(q0)
     if args.fps is not None and not (math.isfinite(args.fps) and args.fps > 0):
         raise InvalidInputError(f"--fps: expected a finite number > 0, got {args.fps:g}")
-    objective, joint_limits, starts = _redundancy(args, arm.n)
+    objective, joint_limits, starts = _redundancy(args, arm)
     time_limits = _time_limits(args, arm.n)
     seedings = _seedings(args.seeding, objective, joint_limits)
     labels = [s.label for s in seedings]
@@ -165,7 +170,10 @@ def _run(args) -> int:
         starts=starts,
     )
     print(comparison.to_markdown())
-    timed = None if time_limits is None else _retimed(comparison, time_limits, args.dt)
+    timed = None
+    if time_limits is not None:
+        allowed = (0, 1, 3) if args.time_outside_limits else (0, 1)
+        timed = _retimed(comparison, time_limits, args.dt, allowed)
     fps = DEFAULT_FPS if args.fps is None else args.fps
     write_outputs(outputs, comparison, arm, fps, timed, time_limits)
     return 0
@@ -177,12 +185,13 @@ def _seedings(choice, objective, limits):
     return tuple(s for s in default_seedings(objective, limits) if choice in ("both", s.start))
 
 
-def _redundancy(args, n):
-    """``(objective, limits (n, 2) radians or None, starts)`` from the flags, checked."""
+def _redundancy(args, arm):
+    """``(objective, limits (n, 2) radians or None, starts)`` from the flags, checked by the
+    core (an empty batch on the limited arm: no work), its errors worded for the flags."""
     measure = OBJECTIVES[args.objective] if args.objective else None
     if args.objective == "none" and args.limits_deg is None:
         raise InvalidInputError("--objective none (limits only) needs --limits-deg")
-    limits = None if args.limits_deg is None else _parse_limits(args.limits_deg, n)
+    limits = None if args.limits_deg is None else _parse_limits(args.limits_deg, arm)
     starts = 1
     if args.starts is not None:
         if args.objective is None and args.limits_deg is None:
@@ -190,50 +199,50 @@ def _redundancy(args, n):
         try:
             starts = int(args.starts)
         except ValueError:
-            starts = 0
-        if not 1 <= starts <= MAX_STARTS:
-            raise InvalidInputError(
-                f"--starts: expected an integer in 1..{MAX_STARTS}, got {args.starts!r}"
-            )
+            starts = args.starts  # refused by the core below, as it came
+        try:
+            arm.solve_batch(np.zeros(arm.n), np.empty((0, 2)), starts=starts)
+        except InvalidInputError as error:
+            # The core names the argument "starts", the flag is --starts: the same words.
+            raise InvalidInputError(f"--{error}", "--starts", None, args.starts) from None
     return (None if measure is None else Objective(measure)), limits, starts
 
 
-def _parse_limits(text, n):
-    """``"LO:HI,LO:HI,..."`` in degrees -> (n, 2) radians; every problem names the flag."""
-    flag = "--limits-deg"
+def _parse_limits(text, arm):
+    """``"LO:HI,LO:HI,..."`` in degrees -> (n, 2) radians; its syntax read here, its bounds
+    checked by the core (``PlanarArm``), whose error is given for the joint and the flag."""
+    flag, n = "--limits-deg", arm.n
     parts = text.split(",")
     if len(parts) != n:
         raise InvalidInputError(
-            f"{flag}: expected {n} LO:HI pairs (one per joint), got {len(parts)}"
+            f"{flag}: expected {n} LO:HI pairs (one per joint), got {len(parts)}", flag
         )
-    limits = np.empty((n, 2))
+    degrees = np.empty((n, 2))
     for k, part in enumerate(parts):
         bounds = part.split(":")
         try:
             if len(bounds) != 2:
                 raise ValueError
-            lo, hi = (float(b) for b in bounds)
+            degrees[k] = [float(b) for b in bounds]
         except ValueError:
             raise InvalidInputError(
                 f"{flag}: joint {k + 1}: expected LO:HI in degrees (-inf and inf allowed), "
-                f"got {part!r}"
+                f"got {part!r}",
+                flag,
+                (k,),
+                part,
             ) from None
-        if math.isnan(lo) or math.isnan(hi):
-            raise InvalidInputError(f"{flag}: joint {k + 1}: a bound is NaN: {part!r}")
-        if lo == math.inf or hi == -math.inf:
-            raise InvalidInputError(
-                f"{flag}: joint {k + 1}: the lower bound cannot be inf nor the upper -inf: {part!r}"
-            )
-        if lo > hi:
-            raise InvalidInputError(
-                f"{flag}: joint {k + 1}: lower bound {lo:g} is above upper bound {hi:g}"
-            )
-        if hi - lo > 360.0 and math.isfinite(hi - lo):
-            raise InvalidInputError(
-                f"{flag}: joint {k + 1}: bounds {lo:g}:{hi:g} are more than 360 deg apart "
-                "(use -inf:inf for a free joint)"
-            )
-        limits[k] = np.radians([lo, hi])
+    limits = np.radians(degrees)
+    try:
+        PlanarArm(arm.lengths, limits)
+    except InvalidInputError as error:
+        if error.arg != "limits" or error.index is None:
+            raise
+        k, side = error.index
+        bound = f"{('lower', 'upper')[side]} bound {degrees[k, side]:g} deg"
+        raise InvalidInputError(
+            f"{flag}: joint {k + 1}, {bound}: {error}", flag, (k, side), degrees[k, side]
+        ) from None
     return limits
 
 
@@ -300,12 +309,12 @@ def _time_limits(args, n):
     return limits[0], limits[1]
 
 
-def _retimed(comparison, limits, dt):
-    """The timed trajectory of each plan; a plan with unreachable points is an input error."""
+def _retimed(comparison, limits, dt, allowed):
+    """The timed trajectory of each plan; a plan with unreachable points, or with points
+    outside the joint limits unless ``allowed`` has status 3, is an input error."""
     from ..timing import retime
 
-    timed = {}
-    for seeding, plan in comparison.plans.items():
+    for seeding, plan in comparison.plans.items():  # every plan checked before any is timed
         bad = np.flatnonzero(plan.status == STATUS_UNREACHABLE)
         if bad.size:
             raise InvalidInputError(
@@ -313,7 +322,18 @@ def _retimed(comparison, limits, dt):
                 f"unreachable point(s) (the first is point {bad[0]}) and no pose there to pass "
                 "through; time it with --unreachable clamp"
             )
-        timed[seeding] = retime(plan, max_velocity=limits[0], max_acceleration=limits[1], dt=dt)
+        outside = np.flatnonzero(plan.status == STATUS_OUTSIDE_LIMITS)
+        if outside.size and STATUS_OUTSIDE_LIMITS not in allowed:
+            raise InvalidInputError(
+                f"--max-velocity/--max-acceleration: the {seeding!r} plan has {outside.size} "
+                f"point(s) outside the joint limits (the first is point {outside[0]}); pass "
+                "--time-outside-limits to time it anyway"
+            )
+    timed = {}
+    for seeding, plan in comparison.plans.items():
+        timed[seeding] = retime(
+            plan, max_velocity=limits[0], max_acceleration=limits[1], dt=dt, allow_status=allowed
+        )
         trajectory = timed[seeding]
         note(
             f"{seeding}: timed motion {trajectory.duration:.4g} s, {len(trajectory.times)} samples"

@@ -57,6 +57,7 @@ mod _core {
         // A bad PLANARIK_SIMD is refused at import, not at the first call.
         super::SimdPath::current()?;
         m.add("LIMIT_TOLERANCE", crate::LIMIT_TOLERANCE)?;
+        m.add("MAX_STARTS", crate::MAX_STARTS)?;
         m.add("__version__", env!("CARGO_PKG_VERSION"))
     }
 }

@@ -251,6 +251,8 @@ def test_rest_and_limit_margin_pull_the_pose_their_way():
     ("kwargs", "field"),
     [
         ({"manipulability": "volume"}, "objective.manipulability"),
+        ({"manipulability": 3}, "objective.manipulability"),
+        ({"manipulability": b"link"}, "objective.manipulability"),
         ({"limit_margin": -1.0}, "objective.limit_margin"),
         ({"rest_weight": float("nan")}, "objective.rest_weight"),
         ({"rest_weight": "1"}, "objective.rest_weight"),

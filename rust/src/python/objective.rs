@@ -7,11 +7,35 @@ use crate::{Error, Objective};
 use numpy::PyUntypedArrayMethods;
 use pyo3::basic::CompareOp;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyTuple};
+use pyo3::types::{PyBool, PyFloat, PyString, PyTuple};
 
 /// What to maximise over the exact poses of a target (see `planarik.Objective`).
 #[pyclass(frozen, name = "Objective", module = "planarik")]
 pub(crate) struct PyObjective(pub(crate) Objective);
+
+/// The `manipulability` argument: a measure's name, or None for none. Anything else is the
+/// core's `InvalidInputError` naming the field, not pyo3's `TypeError`.
+struct Measure(Option<Wrt>);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Measure {
+    type Error = PyErr;
+
+    fn extract(value: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if value.is_none() {
+            return Ok(Self(None));
+        }
+        let name = value.cast::<PyString>().ok();
+        let parsed = name.and_then(|n| n.to_cow().ok().and_then(|n| Wrt::parse(&n).ok()));
+        match parsed {
+            Some(wrt) => Ok(Self(Some(wrt))),
+            None => Err(Error::BadObjective {
+                field: "manipulability",
+                message: format!("expected 'link', 'joint' or None, got {}", value.repr()?),
+            }
+            .into()),
+        }
+    }
+}
 
 /// A weight as a float: any real number (`numbers.Real`: Python, numpy and `fractions`
 /// numbers) and a `decimal.Decimal` that a float holds exactly; not a bool, a string or a
@@ -59,22 +83,17 @@ fn rest_pose(py: Python<'_>, rest: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
 impl PyObjective {
     #[new]
     #[pyo3(signature = (
-        manipulability = Some("link"), limit_margin = None, rest = None, rest_weight = None
+        manipulability = Measure(Some(Wrt::Link)), limit_margin = None, rest = None,
+        rest_weight = None
     ))]
     fn new(
         py: Python<'_>,
-        manipulability: Option<&str>,
+        manipulability: Measure,
         limit_margin: Option<&Bound<'_, PyAny>>,
         rest: Option<&Bound<'_, PyAny>>,
         rest_weight: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let measure = match manipulability {
-            None => None,
-            Some(name) => Some(Wrt::parse(name).map_err(|_| Error::BadObjective {
-                field: "manipulability",
-                message: format!("expected 'link', 'joint' or None, got {name:?}"),
-            })?),
-        };
+        let measure = manipulability.0;
         let limit_margin = limit_margin.map_or(Ok(0.0), |v| weight("limit_margin", v))?;
         let rest_weight = rest_weight.map_or(Ok(0.0), |v| weight("rest_weight", v))?;
         let rest = rest

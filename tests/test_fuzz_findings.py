@@ -194,3 +194,94 @@ def test_a_seed_angle_of_1e231_rad_under_limits_still_solves_exactly():
     assert np.hypot(*end) <= 1e-12 * lengths.sum()
     theta = planarik.to_joint_angles(result.link_angles)[0]
     assert np.angle(np.exp(1j * theta[2])) <= 1.983482895406964 + planarik.LIMIT_TOLERANCE
+
+
+# --- fuzz/python_inputs.py's findings (URDF text, retime) -------------------------------------
+
+
+def _urdf_text() -> str:
+    pytest.importorskip("yourdfpy", reason="needs yourdfpy (planarik[urdf])")
+    import planarik.urdf  # noqa: F401  (read_urdf and URDFError below)
+
+    return planarik.PlanarArm([1.0, 2.0, 1.5]).to_urdf(_tmp() / "arm.urdf").read_text()
+
+
+def _tmp():
+    import pathlib
+    import tempfile
+
+    return pathlib.Path(tempfile.mkdtemp())
+
+
+def test_urdf_text_after_a_byte_order_mark_is_text_not_a_file_name():
+    text = _urdf_text()
+    arm = planarik.urdf.read_urdf("\ufeff" + text)
+    np.testing.assert_array_equal(arm.lengths, [1.0, 2.0, 1.5])
+
+
+@pytest.mark.parametrize("name", ["n" * 300, "x" + "\n" * 40 + "y" * 2000])
+def test_a_text_taken_for_a_file_name_is_refused_in_one_short_line(name):
+    _urdf_text()
+    with pytest.raises(planarik.urdf.URDFError) as caught:  # was OSError: File name too long
+        planarik.urdf.read_urdf(name)
+    message = str(caught.value)
+    assert "\n" not in message and len(message) < 200
+
+
+@pytest.mark.parametrize("xyz", ["1_0 0 0", "\u0661 0 0", "\u00a01 0 0", "infinity 0 0"])
+def test_an_origin_number_not_written_as_urdf_numbers_are_is_refused(xyz):
+    # Python's float() reads "1_0" as 10 and Arabic-Indic digits as digits; URDF numbers are
+    # decimal numbers in ASCII, separated by XML white space.
+    text = _urdf_text()
+    origin = '<origin xyz="1.0 0.0 0.0" rpy="0.0 0.0 0.0" />\n    <axis'
+    assert origin in text
+    bad = text.replace(origin, origin.replace("1.0 0.0 0.0", xyz))
+    with pytest.raises(planarik.urdf.URDFError, match="is not 3 finite numbers"):
+        planarik.urdf.read_urdf(bad)
+
+
+LINE = np.array([[0.0, 0.0], [1.0, 0.0]])
+
+
+def test_a_dt_far_below_the_duration_is_refused_naming_dt():
+    pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
+    with pytest.raises(planarik.InvalidInputError, match="dt: ") as caught:  # was OverflowError
+        planarik.retime(LINE, max_velocity=1.0, max_acceleration=1.0, dt=5e-324)
+    assert caught.value.arg == "dt"
+
+
+def test_per_joint_limits_far_apart_time_the_motion_within_them():
+    pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
+    # Was a RuntimeWarning (overflow in ldexp) when the time unit scaled the far larger limits.
+    q = np.array([[0.6331660081824477, 2.823738875270192], [0.5491660081824478, 2.399738875270192]])
+    vmax, amax = (
+        np.array([3.32659553e-91, 7.39605275e51]),
+        np.array([1.79769313e308, 2.2250739e-308]),
+    )
+    trajectory = planarik.retime(q, max_velocity=vmax, max_acceleration=amax)
+    assert np.isfinite(trajectory.duration) and trajectory.duration > 0
+    assert (np.abs(trajectory.joint_velocities) <= vmax).all()
+    assert (np.abs(trajectory.joint_accelerations) <= amax).all()
+
+
+def test_a_time_law_that_stops_inside_the_motion_is_refused_not_infinite():
+    pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
+    # Poses 2.3e-13 apart, then a turn: toppra's law came back at rest inside the motion, and
+    # its duration as a division by zero (a RuntimeWarning).
+    q = np.array(
+        [[-1.9275084646467497], [-1.9275084646465201], [-1.9275084646462906], [-1.927508464646061]]
+        + [[-1.5475084646460608], [-1.4245084646460608], [-1.424508464646047], [-1.572508464646047]]
+    )
+    with pytest.raises(planarik.PlanarikError, match="stops inside the motion"):
+        planarik.retime(q, max_velocity=1.7976931348623157e308, max_acceleration=[1.0])
+
+
+def test_toppra_logs_nothing_when_it_fails(capfd, caplog):
+    pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
+    # Its warnings went to logging, which prints them to the console when the program has
+    # configured no handler (pytest has: so the records are what is checked).
+    q = np.array([[-1.8736992656760636], [-1.8736992656759637]])
+    with caplog.at_level("DEBUG"), pytest.raises(planarik.PlanarikError):
+        planarik.retime(q, max_velocity=[8.491804750363178e147], max_acceleration=[4.7315e-274])
+    assert [r for r in caplog.records if r.levelno >= 30] == []
+    assert capfd.readouterr() == ("", "")

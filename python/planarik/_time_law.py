@@ -3,6 +3,8 @@ exact maxima of that law and the stretch that keeps it within the limits (see ti
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import math
 
 import numpy as np
@@ -26,13 +28,33 @@ def _toppra():
     return toppra
 
 
-def time_law(s_knots, knots, vmax, amax, time_exponent=0) -> TimeLaw:
-    """The law through ``knots`` at ``s_knots``; toppra solves it in time units of
-    ``2^time_exponent`` s (limits scaled exactly by powers of two), to keep its path speeds in
-    the range where its fixed tolerances and caps are right."""
+_NEVER_BINDS = 60
+"""log2 of how far above the joint-space length ``L`` a scaled limit is cut: toppra's path
+speeds stay below ``2^10`` and a spline's ``|theta'(s)|`` below a few ``L``, so a velocity
+limit ``L 2^60`` (an acceleration limit ``L 2^120``, room for the spline's curvature too) never
+binds; what is cut is a limit far above every other, which would overflow toppra's squares."""
+
+
+@contextlib.contextmanager
+def _quiet(logger):
+    """toppra logs its warnings (an infeasible grid point, say) to the console through
+    logging's last resort; planarik reports a failure as an exception instead."""
+    level = logger.level
+    logger.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
+
+
+def time_law(s_knots, knots, vmax, amax, time_exponent=0, length=1.0) -> TimeLaw:
+    """The law through ``knots`` at ``s_knots`` (a motion of joint-space length ``length``);
+    toppra solves it in time units of ``2^time_exponent`` s (limits scaled exactly by powers of
+    two), to keep its path speeds in the range where its fixed tolerances and caps are right."""
     ta = _toppra()
-    vmax = np.ldexp(vmax, time_exponent)
-    amax = np.ldexp(amax, 2 * time_exponent)
+    with np.errstate(over="ignore"):  # a limit far above the others: cut below
+        vmax = np.minimum(np.ldexp(vmax, time_exponent), math.ldexp(length, _NEVER_BINDS))
+        amax = np.minimum(np.ldexp(amax, 2 * time_exponent), math.ldexp(length, 2 * _NEVER_BINDS))
     path = ta.SplineInterpolator(s_knots, knots)
     pieces = len(s_knots) - 1
     per_piece = max(1, math.ceil(GRID_POINTS / pieces))
@@ -50,12 +72,18 @@ def time_law(s_knots, knots, vmax, amax, time_exponent=0) -> TimeLaw:
         solver_wrapper="seidel",
         parametrizer="ParametrizeConstAccel",
     )
-    _, sd, _ = instance.compute_parameterization(0.0, 0.0)
+    with _quiet(logging.getLogger("toppra")):
+        _, sd, _ = instance.compute_parameterization(0.0, 0.0)
     code = instance.problem_data.return_code
     if sd is None or code != ta.algorithm.ParameterizationReturnCode.Ok or np.isnan(sd).any():
         raise PlanarikError(f"retime: toppra found no time law for this path ({code})")
     sd = np.maximum(np.asarray(sd, dtype=np.float64), 0.0)
     sd[0] = sd[-1] = 0.0  # from rest to rest, exactly
+    if not (sd[:-1] + sd[1:] > 0).all():  # at rest over a grid interval: it never gets there
+        raise PlanarikError(
+            "retime: toppra's time law stops inside the motion (poses closer together than its "
+            "grid resolves, or limits it cannot meet there)"
+        )
     knot_index = np.arange(len(s_knots)) * per_piece
     return TimeLaw(path.cspl, grid, sd, knot_index, knots, vmax, amax, time_exponent)
 

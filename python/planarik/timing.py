@@ -188,7 +188,8 @@ def retime(
     length = np.concatenate([[0.0], np.cumsum(chord)])
     s_knots = length / length[-1]
     s_knots[-1] = 1.0
-    law = time_law(s_knots, knots, vmax, amax, _time_exponent(length[-1], vmax, amax))
+    exponent = _time_exponent(length[-1], vmax, amax)
+    law = time_law(s_knots, knots, vmax, amax, exponent, length[-1])
     if step is None:
         times, knot_sample = law.knot_times, np.arange(len(knots))
     else:
@@ -320,11 +321,12 @@ def _unwrapped(theta: np.ndarray) -> np.ndarray:
 def _grid(knot_times: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     """Every ``step`` seconds from 0, the end, and the knot times; the index of each knot."""
     end = float(knot_times[-1])
-    count = math.floor(end / step) + 1
-    if count > MAX_SAMPLES:
+    ticks_per_motion = end / step  # inf for a dt far below the duration
+    if not ticks_per_motion < MAX_SAMPLES:
         raise InvalidInputError(
-            f"dt: {step} s over {end:.6g} s gives {count} samples, more than {MAX_SAMPLES}"
+            f"dt: {step} s over {end:.6g} s gives more than {MAX_SAMPLES} samples", "dt"
         )
+    count = math.floor(ticks_per_motion) + 1
     ticks = np.arange(count) * step
     # A tick within rounding of a knot time is that knot's sample.
     near = np.searchsorted(knot_times, ticks)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import io
 import math
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -58,18 +59,31 @@ def parse(source: Any) -> tuple[Any, str]:
 def _opened(source: Any) -> tuple[Any, str]:
     if isinstance(source, bytes):
         return io.BytesIO(source), "the URDF given"
-    if isinstance(source, str) and source.lstrip().startswith("<"):
+    if isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<"):
         return io.BytesIO(source.encode("utf-8")), "the URDF given"
     if isinstance(source, (str, os.PathLike)):
         path = Path(source)
-        if not path.is_file():
+        name = _shown(str(path))
+        try:
+            is_file, exists = path.is_file(), path.exists()
+        except OSError as exc:  # a name no file system takes (too long, say)
+            raise URDFError(f"URDF file {name} cannot be opened: {exc.strerror}") from None
+        if not is_file:
             raise URDFError(
-                f"URDF file {path} does not exist" if not path.exists() else f"{path} is not a file"
+                f"URDF file {name} does not exist" if not exists else f"{name} is not a file"
             )
-        return str(path), f"URDF file {path}"
+        return str(path), f"URDF file {name}"
     raise InvalidInputError(
         f"source: expected a file name or the URDF's XML, got {type(source).__name__}"
     )
+
+
+def _shown(name: str) -> str:
+    """A file name for a message: in full if short, else its start (a text that is not XML,
+    taken for a file name, must not fill the message)."""
+    if len(name) <= 80 and "\n" not in name:
+        return name
+    return f"{name[:60]!r}... ({len(name)} characters)"
 
 
 def root_links(root: Any) -> list[str]:
@@ -125,16 +139,20 @@ def _named(root: Any, tag: str) -> dict[str, Any]:
     return named
 
 
+# XML's white space and a decimal number as written in C or XML Schema: Python's float() also
+# reads "1_0", other scripts' digits and "infinity", which no other URDF reader would.
+_SPACES = re.compile(r"[ \t\r\n]+")
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+
+
 def _refuse_non_finite(joint: Any, tag: str, attribute: str, name: str) -> None:
     element = joint.find(tag)
     text = None if element is None else element.get(attribute)
     if text is None:
         return  # URDF's defaults: a zero origin, the x axis
-    try:
-        numbers = [float(word) for word in text.split()]
-    except ValueError:
-        numbers = []
-    if len(numbers) != 3 or not all(math.isfinite(x) for x in numbers):
+    words = _SPACES.split(text.strip(" \t\r\n"))
+    numbers = [float(word) for word in words if _NUMBER.fullmatch(word)]
+    if len(numbers) != 3 or len(words) != 3 or not all(math.isfinite(x) for x in numbers):
         raise URDFError(
             f"joint '{name}': its {tag}'s {attribute} '{text}' is not 3 finite numbers", name
         )

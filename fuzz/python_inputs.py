@@ -376,8 +376,9 @@ def _bad_bytes(src: Source, text: str) -> bytes:
 
 
 def _not_xml(src: Source, text: str) -> str:
-    """A string that does not start with ``<`` is a file name: it must be refused as one."""
-    lead = src.pick(("\ufeff", "x", "\u200b", "robot.urdf ", "a/" * 2100, "n" * 300))
+    """A string that does not start with ``<`` (after a byte order mark and white space, which
+    XML text may begin with) is a file name: it must be refused as one."""
+    lead = src.pick(("x", "\u200b", "robot.urdf ", "a/" * 2100, "n" * 300, "\ufeffx"))
     return lead + (text if src.chance(50) else "")
 
 

@@ -276,12 +276,30 @@ def test_a_time_law_that_stops_inside_the_motion_is_refused_not_infinite():
         planarik.retime(q, max_velocity=1.7976931348623157e308, max_acceleration=[1.0])
 
 
-def test_toppra_logs_nothing_when_it_fails(capfd, caplog):
+def test_a_motion_of_1e_13_rad_is_timed_and_toppra_logs_nothing(capfd, caplog):
     pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
-    # Its warnings went to logging, which prints them to the console when the program has
-    # configured no handler (pytest has: so the records are what is checked).
+    # toppra found no law for it ("not controllable", its tolerances are absolute) and logged
+    # warnings, which logging prints to the console when the program configured no handler
+    # (pytest has: so its records are what is checked). Oracle: rest to rest under an
+    # acceleration limit a alone takes 2 sqrt(d / a).
     q = np.array([[-1.8736992656760636], [-1.8736992656759637]])
-    with caplog.at_level("DEBUG"), pytest.raises(planarik.PlanarikError):
-        planarik.retime(q, max_velocity=[8.491804750363178e147], max_acceleration=[4.7315e-274])
+    vmax, amax = 8.491804750363178e147, 4.7315e-274
+    with caplog.at_level("DEBUG"):
+        trajectory = planarik.retime(q, max_velocity=[vmax], max_acceleration=[amax])
     assert [r for r in caplog.records if r.levelno >= 30] == []
     assert capfd.readouterr() == ("", "")
+    distance = abs(q[1, 0] - q[0, 0])
+    assert trajectory.duration == pytest.approx(2 * np.sqrt(distance / amax), rel=1e-5)
+    assert (np.abs(trajectory.joint_accelerations) <= amax).all()
+
+
+@pytest.mark.parametrize("exponent", [17, 20, 30, 40])
+def test_a_short_straight_motion_takes_the_textbook_time(exponent):
+    pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
+    # toppra found no law from s'' = 2^17 on (a 2^-17 rad line at 1 rad/s^2), and none for a
+    # path derivative of 2^-30 rad. Oracle: rest to rest under the acceleration limit alone
+    # (the velocity limit is never reached) takes 2 sqrt(d / a).
+    distance = 2.0**-exponent
+    q = np.array([[0.3, -0.2], [0.3 + distance, -0.2]])
+    trajectory = planarik.retime(q, max_velocity=1.0, max_acceleration=1.0)
+    assert trajectory.duration == pytest.approx(2 * np.sqrt(distance), rel=1e-6)

@@ -52,6 +52,14 @@ def time_law(s_knots, knots, vmax, amax, time_exponent=0, length=1.0) -> TimeLaw
     toppra solves it in time units of ``2^time_exponent`` s (limits scaled exactly by powers of
     two), to keep its path speeds in the range where its fixed tolerances and caps are right."""
     ta = _toppra()
+    # A motion far from a radian long is solved in joint-space units of 2^space rad: toppra's
+    # absolute tolerances see a path derivative of a radian or so (a 2^-30 rad line was "not
+    # controllable"); the ratios that set the time unit do not change, and powers of two are
+    # exact, so ordinary motions (space 0) are solved exactly as given.
+    space = _space_exponent(length)
+    given_knots = knots
+    knots, vmax, amax = (np.ldexp(x, -space) for x in (knots, vmax, amax))
+    length = math.ldexp(length, -space)
     with np.errstate(over="ignore"):  # a limit far above the others: cut below
         vmax = np.minimum(np.ldexp(vmax, time_exponent), math.ldexp(length, _NEVER_BINDS))
         amax = np.minimum(np.ldexp(amax, 2 * time_exponent), math.ldexp(length, 2 * _NEVER_BINDS))
@@ -85,7 +93,15 @@ def time_law(s_knots, knots, vmax, amax, time_exponent=0, length=1.0) -> TimeLaw
             "grid resolves, or limits it cannot meet there)"
         )
     knot_index = np.arange(len(s_knots)) * per_piece
-    return TimeLaw(path.cspl, grid, sd, knot_index, knots, vmax, amax, time_exponent)
+    law = TimeLaw(path.cspl, grid, sd, knot_index, given_knots, vmax, amax, time_exponent)
+    law.space = space
+    return law
+
+
+def _space_exponent(length: float) -> int:
+    """0 for a motion of 2^-10 to 2^10 rad, else the power of two of its length."""
+    exponent = math.frexp(length)[1] - 1
+    return 0 if -10 <= exponent <= 10 else exponent
 
 
 class TimeLaw:
@@ -165,10 +181,13 @@ class TimeLaw:
         _, velocity, accel = self._state(self.grid[g], self.sd[g], u)
         return self.knots.copy(), velocity, accel
 
+    space = 0
+    """The joint-space unit the spline is in, ``2^space`` rad (see :func:`time_law`)."""
+
     def _state(self, s, sdot, u):
         theta = self.spline(s)
         d1, d2 = self.spline(s, 1), self.spline(s, 2)
         k = self.scale
         velocity = d1 * (sdot / k)[:, None]
         accel = (d2 * (sdot * sdot)[:, None] + d1 * u[:, None]) / (k * k)
-        return theta, velocity, accel
+        return tuple(np.ldexp(x, self.space) for x in (theta, velocity, accel))

@@ -51,10 +51,11 @@ _MERGE_ULPS = 64
 parts of the path's length) are one pose: the joint angles are differences of link angles, shifted
 by multiples of 2 pi, so they carry a few ulps of rounding; a step that small is noise, and as a
 spline piece its parameter interval would be too small for toppra's grid to resolve."""
-_SPEED_RANGE = (-80, 20)
+_SPEED_RANGE = (-80, 14)
 """log2 of the path speeds toppra is given: ``s'^2`` from 2^-80 (well above underflow: below it
-toppra's ``s'`` vanishes and the duration is infinite) to ``s''`` at 2^20 (two orders under the
-1e8 at which toppra caps them, giving a slower law than the limits allow)."""
+toppra's ``s'`` vanishes and the duration is infinite) to ``s''`` at 2^14 (toppra finds no law
+for a straight line from ``s''`` = 2^17 on, measured: a 2^-17 rad motion at 1 rad/s^2; it caps
+``s'`` near 1e8 too)."""
 _SPEED_TARGET = 10
 """log2 of the ``s''`` a rescaled problem gets: there toppra's absolute tolerances (1e-8 on
 ``s'^2``) cost less than 1e-8 of the duration (about 3e-6 / s'' measured on a straight line)."""

@@ -224,7 +224,7 @@ def _respell(src: Source, text: str) -> str:
 
     def spell(word: str) -> str:
         kind = src.int(0, 4)
-        if kind == 0 and not word.startswith("-"):
+        if kind == 0 and not word.startswith(("-", "+")):  # respelled twice: one sign only
             return "+" + word
         if kind == 1 and "e" not in word:
             return word + "e0"
@@ -442,6 +442,11 @@ def _urdf_case(src: Source) -> Case:
         base = src.pick((None, "base_link", "link1", f"link{n}", "tool", "nowhere", ""))
         tip = src.pick((None, "tool", "link1", f"link{n}", "base_link", "nowhere", ""))
         if expect == "same" and (base, tip) not in ((None, None), ("base_link", None)):
+            expect = "any"
+    if kind == "many roots":  # loose links are roots: a chain needs base= (or tip=) then
+        if base is None and tip is None:
+            expect = "refuse"
+        elif (base, tip) != ("base_link", None):
             expect = "any"
     if src.chance(15) and kind not in ("not xml",):  # read from a file
         Path(path).write_bytes(source if isinstance(source, bytes) else source.encode("utf-8"))
@@ -699,6 +704,11 @@ def _retime_case(timing: Timing, first: Any, follow: Callable | None = None) -> 
         if timing.bad:
             assert isinstance(error, planarik.InvalidInputError), "refused, but not as bad input"
             return
+        if error.arg in ("plan", "link_angles"):
+            # Two poses not merged (farther than 64 ulps) but under 1e-7 of the motion apart
+            # may be refused (retime's docstring): with margin on both sides.
+            assert _has_unresolved_step(timing), "poses refused as too close, but are not"
+            return
         assert error.arg == "max_velocity", "good input refused"
         # v^2 / (a L) under about 2^-100 may be refused (retime's docstring): with margin.
         assert _speed_ratio_log2(timing) < -96, "limits refused as too far apart, but are not"
@@ -710,6 +720,19 @@ def _retime_case(timing: Timing, first: Any, follow: Callable | None = None) -> 
             _check_dt(timing, traj, first)
 
     return Case(timing.describe(), call, check, refused, follow)
+
+
+def _has_unresolved_step(timing: Timing) -> bool:
+    """Whether two consecutive poses are farther apart than retime merges (64 ulps of the
+    motion's scale; 32 here) and closer than it resolves (1e-7 of its length; 2e-7 here)."""
+    steps = np.diff(timing.theta, axis=0)
+    steps = steps - 2 * math.pi * np.floor((steps + math.pi) / (2 * math.pi))  # the short way
+    norms = np.linalg.norm(steps, axis=1)
+    length = float(norms.sum())
+    unwrapped = timing.theta[0] + np.concatenate([np.zeros((1, steps.shape[1])), steps.cumsum(0)])
+    scale = max(float(np.abs(unwrapped).max()), length)  # retime's, on the angles the short way
+    noise = 32 * np.finfo(np.float64).eps * scale
+    return bool(((norms > noise) & (norms < 2e-7 * length)).any())
 
 
 def _speed_ratio_log2(timing: Timing) -> float:

@@ -264,7 +264,7 @@ def test_per_joint_limits_far_apart_time_the_motion_within_them():
     assert (np.abs(trajectory.joint_accelerations) <= amax).all()
 
 
-def test_a_time_law_that_stops_inside_the_motion_is_refused_not_infinite():
+def test_poses_closer_than_the_time_law_resolves_are_refused_naming_the_point():
     pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
     # Poses 2.3e-13 apart, then a turn: toppra's law came back at rest inside the motion, and
     # its duration as a division by zero (a RuntimeWarning).
@@ -272,8 +272,9 @@ def test_a_time_law_that_stops_inside_the_motion_is_refused_not_infinite():
         [[-1.9275084646467497], [-1.9275084646465201], [-1.9275084646462906], [-1.927508464646061]]
         + [[-1.5475084646460608], [-1.4245084646460608], [-1.424508464646047], [-1.572508464646047]]
     )
-    with pytest.raises(planarik.PlanarikError, match="stops inside the motion"):
+    with pytest.raises(planarik.InvalidInputError, match="points 0 and 1 are") as caught:
         planarik.retime(q, max_velocity=1.7976931348623157e308, max_acceleration=[1.0])
+    assert (caught.value.arg, caught.value.index) == ("link_angles", (1,))
 
 
 def test_a_motion_of_1e_13_rad_is_timed_and_toppra_logs_nothing(capfd, caplog):
@@ -303,3 +304,13 @@ def test_a_short_straight_motion_takes_the_textbook_time(exponent):
     q = np.array([[0.3, -0.2], [0.3 + distance, -0.2]])
     trajectory = planarik.retime(q, max_velocity=1.0, max_acceleration=1.0)
     assert trajectory.duration == pytest.approx(2 * np.sqrt(distance), rel=1e-6)
+
+
+def test_a_malformed_urdf_file_is_refused_in_one_line(tmp_path):
+    # libxml2's reason for a NUL byte ends in a newline: the message must stay one line.
+    text = _urdf_text()
+    path = tmp_path / "nul.urdf"
+    path.write_bytes(text.encode().replace(b"<robot", b"<\x00robot", 1))
+    with pytest.raises(planarik.urdf.URDFError, match="is not well-formed XML") as caught:
+        planarik.urdf.read_urdf(path)
+    assert "\n" not in str(caught.value)

@@ -40,6 +40,9 @@ class HypothesisSource(inputs.Source):
 FUZZ = settings(
     max_examples=100,
     deadline=None,
+    # The same examples every run (the atheris harness explores; the suite must not flake).
+    derandomize=True,
+    database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
 

@@ -58,9 +58,9 @@ def time_law(s_knots, knots, vmax, amax, time_exponent=0, length=1.0) -> TimeLaw
     # exact, so ordinary motions (space 0) are solved exactly as given.
     space = _space_exponent(length)
     given_knots = knots
-    knots, vmax, amax = (np.ldexp(x, -space) for x in (knots, vmax, amax))
     length = math.ldexp(length, -space)
     with np.errstate(over="ignore"):  # a limit far above the others: cut below
+        knots, vmax, amax = (np.ldexp(x, -space) for x in (knots, vmax, amax))
         vmax = np.minimum(np.ldexp(vmax, time_exponent), math.ldexp(length, _NEVER_BINDS))
         amax = np.minimum(np.ldexp(amax, 2 * time_exponent), math.ldexp(length, 2 * _NEVER_BINDS))
     path = ta.SplineInterpolator(s_knots, knots)
@@ -99,9 +99,10 @@ def time_law(s_knots, knots, vmax, amax, time_exponent=0, length=1.0) -> TimeLaw
 
 
 def _space_exponent(length: float) -> int:
-    """0 for a motion of 2^-10 to 2^10 rad, else the power of two of its length."""
+    """0 for a motion of 2^-3 to 2^4 rad, else the power of two of its length, within +-64 (so
+    that no limit, cut at ``timing._LARGEST_LIMIT``, overflows in that unit)."""
     exponent = math.frexp(length)[1] - 1
-    return 0 if -10 <= exponent <= 10 else exponent
+    return 0 if -3 <= exponent <= 3 else min(max(exponent, -64), 64)
 
 
 class TimeLaw:
@@ -189,5 +190,5 @@ class TimeLaw:
         d1, d2 = self.spline(s, 1), self.spline(s, 2)
         k = self.scale
         velocity = d1 * (sdot / k)[:, None]
-        accel = (d2 * (sdot * sdot)[:, None] + d1 * u[:, None]) / (k * k)
+        accel = (d2 * (sdot * sdot)[:, None] + d1 * u[:, None]) / k / k  # k * k may underflow
         return tuple(np.ldexp(x, self.space) for x in (theta, velocity, accel))

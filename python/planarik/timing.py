@@ -51,6 +51,15 @@ _MERGE_ULPS = 64
 parts of the path's length) are one pose: the joint angles are differences of link angles, shifted
 by multiples of 2 pi, so they carry a few ulps of rounding; a step that small is noise, and as a
 spline piece its parameter interval would be too small for toppra's grid to resolve."""
+_LARGEST_LIMIT = 2.0**900
+"""Limits are cut to this (8.5e270 rad/s or rad/s^2): the trajectory then keeps every larger
+limit given too, and no speed or acceleration of it overflows to inf, even in the joint-space
+unit of a short motion (at most 2^64 times smaller: see ``_time_law.time_law``)."""
+_RESOLVED = 1e-7
+"""The shortest step between two poses that are not merged, relative to the motion's length,
+that the time law resolves: toppra found no law with steps of 1e-8 of the length, measured,
+and did with 1e-7. A shorter step is refused, naming its point: merging it would move a pose the
+trajectory must pass through."""
 _SPEED_RANGE = (-80, 14)
 """log2 of the path speeds toppra is given: ``s'^2`` from 2^-80 (well above underflow: below it
 toppra's ``s'`` vanishes and the duration is infinite) to ``s''`` at 2^14 (toppra finds no law
@@ -156,7 +165,9 @@ def retime(
     InvalidInputError
         A NaN or infinite row, a point whose status is not allowed, a limit that is not a finite
         number > 0, limits so far apart for this motion (``v^2 / (a L)`` under about 2^-100)
-        that floating point cannot time it, a bad ``dt`` or ``allow_status``.
+        that floating point cannot time it, two poses closer than ``1e-7`` of the motion's
+        length but not repeats (their step is beyond what the time law resolves), a bad ``dt``
+        or ``allow_status``.
     ShapeError
         Link angles that are not (M, n), limits that are neither a number nor (n,).
     ImportError
@@ -187,6 +198,7 @@ def retime(
         return _sampled(law, np.zeros(1), np.zeros(1, dtype=np.int64), point)
     chord = np.linalg.norm(np.diff(knots, axis=0), axis=1)
     length = np.concatenate([[0.0], np.cumsum(chord)])
+    _refuse_unresolved(plan, chord, length[-1], np.flatnonzero(keep))
     s_knots = length / length[-1]
     s_knots[-1] = 1.0
     exponent = _time_exponent(length[-1], vmax, amax)
@@ -196,6 +208,23 @@ def retime(
     else:
         times, knot_sample = _grid(law.knot_times, step)
     return _sampled(law, times, knot_sample, point)
+
+
+def _refuse_unresolved(plan: Any, chord: np.ndarray, length: float, kept: np.ndarray) -> None:
+    """Refuses a step between kept poses shorter than ``_RESOLVED`` of the motion."""
+    short = chord < _RESOLVED * length
+    if short.any():
+        i = int(np.argmax(short))
+        name = "plan" if hasattr(plan, "link_angles") else "link_angles"
+        before, at = int(kept[i]), int(kept[i + 1])
+        raise InvalidInputError(
+            f"{name}: points {before} and {at} are {chord[i]:.3g} rad apart, under {_RESOLVED:g} "
+            f"of the {length:.3g} rad motion: too far apart to be one pose, too close for the "
+            "time law to resolve; drop one of them",
+            name,
+            (at,),
+            float(chord[i]),
+        )
 
 
 def _distinct(theta: np.ndarray) -> np.ndarray:
@@ -296,8 +325,12 @@ def _limits(name: str, value: Any, n: int) -> np.ndarray:
     if bad.any():
         k = int(np.argmax(bad))
         where = "" if np.ndim(value) == 0 else f"entry [{k}] "
-        raise InvalidInputError(f"{name}: {where}is {array[k]}; a limit must be finite and > 0")
-    return array
+        raise InvalidInputError(
+            f"{name}: {where}is {array[k]}; a limit must be finite and > 0", name, (k,), array[k]
+        )
+    # A limit near the largest double binds no motion, but the law's values near it would
+    # round past it to inf: cut where no motion can need more.
+    return np.minimum(array, _LARGEST_LIMIT)
 
 
 def _step(dt: Any) -> float | None:

@@ -22,7 +22,7 @@ def robot_of(root: Any, what: str) -> Any:
         from lxml import etree
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise ImportError("reading a URDF needs yourdfpy: pip install 'planarik[urdf]'") from exc
-    etree.strip_tags(root, etree.Comment)
+    etree.strip_tags(root, etree.Comment, etree.ProcessingInstruction)  # neither is a tag
     etree.cleanup_namespaces(root)
     try:
         return yourdfpy.URDF._parse_robot(xml_element=root)

@@ -40,7 +40,8 @@ def parse(source: Any) -> tuple[Any, str]:
     try:
         tree = etree.parse(handle, parser)
     except etree.XMLSyntaxError as exc:
-        raise URDFError(f"{what} is not well-formed XML: {exc.msg}") from None
+        reason = " ".join(str(exc.msg).split())  # libxml2's messages may hold a newline
+        raise URDFError(f"{what} is not well-formed XML: {reason}") from None
     except OSError as exc:
         raise URDFError(f"{what} could not be read: {exc}") from None
     dtd = tree.docinfo.internalDTD

@@ -709,6 +709,11 @@ def _retime_case(timing: Timing, first: Any, follow: Callable | None = None) -> 
             # may be refused (retime's docstring): with margin on both sides.
             assert _has_unresolved_step(timing), "poses refused as too close, but are not"
             return
+        if error.arg in ("max_velocity", "max_acceleration"):
+            limits = timing.vmax if error.arg == "max_velocity" else timing.amax
+            spread = math.log2(float(limits.max())) - math.log2(float(limits.min()))
+            if spread > 199:  # per-joint limits over 2^200 apart (retime's docstring)
+                return
         assert error.arg == "max_velocity", "good input refused"
         # v^2 / (a L) under about 2^-100 may be refused (retime's docstring): with margin.
         assert _speed_ratio_log2(timing) < -96, "limits refused as too far apart, but are not"
@@ -723,16 +728,23 @@ def _retime_case(timing: Timing, first: Any, follow: Callable | None = None) -> 
 
 
 def _has_unresolved_step(timing: Timing) -> bool:
-    """Whether two consecutive poses are farther apart than retime merges (64 ulps of the
-    motion's scale; 32 here) and closer than it resolves (1e-7 of its length; 2e-7 here)."""
+    """Whether two poses retime keeps are closer than it resolves (1e-7 of the motion's length;
+    2e-7 here): retime's documented merge, redone on the angles the short way, keeps a pose
+    farther than 64 ulps of the motion's scale from the last one kept."""
     steps = np.diff(timing.theta, axis=0)
     steps = steps - 2 * math.pi * np.floor((steps + math.pi) / (2 * math.pi))  # the short way
-    norms = np.linalg.norm(steps, axis=1)
-    length = float(norms.sum())
+    length = float(np.linalg.norm(steps, axis=1).sum())
     unwrapped = timing.theta[0] + np.concatenate([np.zeros((1, steps.shape[1])), steps.cumsum(0)])
-    scale = max(float(np.abs(unwrapped).max()), length)  # retime's, on the angles the short way
-    noise = 32 * np.finfo(np.float64).eps * scale
-    return bool(((norms > noise) & (norms < 2e-7 * length)).any())
+    scale = max(float(np.abs(unwrapped).max()), length)
+    merged = 64 * np.finfo(np.float64).eps * scale
+    last = unwrapped[0]
+    for pose in unwrapped[1:]:
+        gap = float(np.linalg.norm(pose - last))
+        if gap > merged:
+            if gap < 2e-7 * length:
+                return True
+            last = pose
+    return False
 
 
 def _speed_ratio_log2(timing: Timing) -> float:

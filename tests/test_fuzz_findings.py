@@ -250,18 +250,14 @@ def test_a_dt_far_below_the_duration_is_refused_naming_dt():
     assert caught.value.arg == "dt"
 
 
-def test_per_joint_limits_far_apart_time_the_motion_within_them():
+def test_per_joint_limits_far_apart_are_refused_naming_the_argument():
     pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
-    # Was a RuntimeWarning (overflow in ldexp) when the time unit scaled the far larger limits.
+    # Was a RuntimeWarning (overflow in ldexp): no one time unit holds limits 2^474 apart.
     q = np.array([[0.6331660081824477, 2.823738875270192], [0.5491660081824478, 2.399738875270192]])
-    vmax, amax = (
-        np.array([3.32659553e-91, 7.39605275e51]),
-        np.array([1.79769313e308, 2.2250739e-308]),
-    )
-    trajectory = planarik.retime(q, max_velocity=vmax, max_acceleration=amax)
-    assert np.isfinite(trajectory.duration) and trajectory.duration > 0
-    assert (np.abs(trajectory.joint_velocities) <= vmax).all()
-    assert (np.abs(trajectory.joint_accelerations) <= amax).all()
+    vmax, amax = np.array([3.32659553e-91, 7.39605275e51]), np.array([1.0, 2.0])
+    with pytest.raises(planarik.InvalidInputError, match="more than 2\\^200 apart") as caught:
+        planarik.retime(q, max_velocity=vmax, max_acceleration=amax)
+    assert (caught.value.arg, caught.value.index) == ("max_velocity", (1,))
 
 
 def test_poses_closer_than_the_time_law_resolves_are_refused_naming_the_point():

@@ -56,7 +56,7 @@ def time_law(s_knots, knots, vmax, amax, time_exponent=0, length=1.0) -> TimeLaw
     # absolute tolerances see a path derivative of a radian or so (a 2^-30 rad line was "not
     # controllable"); the ratios that set the time unit do not change, and powers of two are
     # exact, so ordinary motions (space 0) are solved exactly as given.
-    space = _space_exponent(length)
+    space = _space_exponent(length, max(float(vmax.max()), float(amax.max())))
     given_knots = knots
     length = math.ldexp(length, -space)
     with np.errstate(over="ignore"):  # a limit far above the others: cut below
@@ -98,11 +98,14 @@ def time_law(s_knots, knots, vmax, amax, time_exponent=0, length=1.0) -> TimeLaw
     return law
 
 
-def _space_exponent(length: float) -> int:
-    """0 for a motion of 2^-3 to 2^4 rad, else the power of two of its length, within +-64 (so
-    that no limit, cut at ``timing._LARGEST_LIMIT``, overflows in that unit)."""
+def _space_exponent(length: float, largest_limit: float) -> int:
+    """0 for a motion of 2^-3 to 2^4 rad, else the power of two of its length, within +-64 and
+    such that the largest limit stays under 2^1016 in that unit (no value of the law overflows)."""
     exponent = math.frexp(length)[1] - 1
-    return 0 if -3 <= exponent <= 3 else min(max(exponent, -64), 64)
+    if -3 <= exponent <= 3:
+        return 0
+    lowest = math.ceil(math.log2(largest_limit)) - 1016
+    return min(max(exponent, -64, lowest), 64)
 
 
 class TimeLaw:

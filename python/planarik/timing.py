@@ -51,10 +51,12 @@ _MERGE_ULPS = 64
 parts of the path's length) are one pose: the joint angles are differences of link angles, shifted
 by multiples of 2 pi, so they carry a few ulps of rounding; a step that small is noise, and as a
 spline piece its parameter interval would be too small for toppra's grid to resolve."""
-_LARGEST_LIMIT = 2.0**900
-"""Limits are cut to this (8.5e270 rad/s or rad/s^2): the trajectory then keeps every larger
-limit given too, and no speed or acceleration of it overflows to inf, even in the joint-space
-unit of a short motion (at most 2^64 times smaller: see ``_time_law.time_law``)."""
+_LARGEST_LIMIT = 2.0**1000
+"""Limits are cut to this (1.07e301 rad/s or rad/s^2): the trajectory then keeps every larger
+limit given too, and no speed or acceleration of it (nor of the law in the joint-space unit of
+a short motion: see ``_time_law.time_law``) overflows to inf."""
+_SPREAD = 200
+"""log2 of how far apart per-joint limits may be (see ``_refuse_spread``)."""
 _RESOLVED = 1e-7
 """The shortest step between two poses that are not merged, relative to the motion's length,
 that the time law resolves: toppra found no law with steps of 1e-8 of the length, measured,
@@ -65,6 +67,9 @@ _SPEED_RANGE = (-80, 14)
 toppra's ``s'`` vanishes and the duration is infinite) to ``s''`` at 2^14 (toppra finds no law
 for a straight line from ``s''`` = 2^17 on, measured: a 2^-17 rad motion at 1 rad/s^2; it caps
 ``s'`` near 1e8 too)."""
+_SLOWEST = -14
+"""log2 of the least ``s''`` toppra is given: its absolute tolerances make the law slower than
+the limits allow below about 1e-4, and it found none for a turn at ``s''`` = 2^-32 (measured)."""
 _SPEED_TARGET = 10
 """log2 of the ``s''`` a rescaled problem gets: there toppra's absolute tolerances (1e-8 on
 ``s'^2``) cost less than 1e-8 of the duration (about 3e-6 / s'' measured on a straight line)."""
@@ -165,9 +170,9 @@ def retime(
     InvalidInputError
         A NaN or infinite row, a point whose status is not allowed, a limit that is not a finite
         number > 0, limits so far apart for this motion (``v^2 / (a L)`` under about 2^-100)
-        that floating point cannot time it, two poses closer than ``1e-7`` of the motion's
-        length but not repeats (their step is beyond what the time law resolves), a bad ``dt``
-        or ``allow_status``.
+        that floating point cannot time it, per-joint limits more than ``2^200`` apart, two
+        poses closer than ``1e-7`` of the motion's length but not repeats (their step is beyond
+        what the time law resolves), a bad ``dt`` or ``allow_status``.
     ShapeError
         Link angles that are not (M, n), limits that are neither a number nor (n,).
     ImportError
@@ -188,6 +193,8 @@ def retime(
     m, n = q.shape
     vmax = _limits("max_velocity", max_velocity, n)
     amax = _limits("max_acceleration", max_acceleration, n)
+    _refuse_spread("max_velocity", vmax)
+    _refuse_spread("max_acceleration", amax)
     step = _step(dt)
     theta = _unwrapped(to_joint_angles(q))
     keep = _distinct(theta)
@@ -255,6 +262,7 @@ def _time_exponent(length: float, vmax: np.ndarray, amax: np.ndarray) -> int:
     log_x = min(2 * (math.log2(float(vmax.min())) - log_length), log_u + 1)
     lowest, highest = _SPEED_RANGE
     k_min, k_max = math.ceil((lowest - log_x) / 2), math.floor((highest - log_u) / 2)
+    k_min = max(k_min, math.ceil((_SLOWEST - log_u) / 2))
     if k_min > k_max:
         raise InvalidInputError(
             f"max_velocity: {float(vmax.min()):g} rad/s is too slow next to max_acceleration "
@@ -331,6 +339,21 @@ def _limits(name: str, value: Any, n: int) -> np.ndarray:
     # A limit near the largest double binds no motion, but the law's values near it would
     # round past it to inf: cut where no motion can need more.
     return np.minimum(array, _LARGEST_LIMIT)
+
+
+def _refuse_spread(name: str, limits: np.ndarray) -> None:
+    """Refuses per-joint limits more than ``2^_SPREAD`` apart: toppra solves the law in one time
+    unit, in which the smallest and the largest of them cannot both be represented."""
+    low, high = float(limits.min()), float(limits.max())
+    if math.log2(high) - math.log2(low) > _SPREAD:
+        raise InvalidInputError(
+            f"{name}: the per-joint limits {low:g} to {high:g} are more than 2^{_SPREAD} apart, "
+            "more than the time law resolves; a limit that large binds no motion: give a "
+            "smaller one",
+            name,
+            (int(np.argmax(limits)),),
+            high,
+        )
 
 
 def _step(dt: Any) -> float | None:

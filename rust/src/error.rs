@@ -83,6 +83,17 @@ pub enum Error {
         /// What is wrong with it.
         message: String,
     },
+    /// A scene's obstacle or radius that is NaN, negative, degenerate or self-intersecting.
+    #[error("scene.{field}: {}{message}", if index.is_empty() { String::new() } else { format!("entry {}: ", format_index(index)) })]
+    BadScene {
+        /// The field, e.g. `polygons`.
+        field: &'static str,
+        /// The obstacle and vertex (`[polygon, vertex]`, `[circle, column]`, `[link]`); empty
+        /// when the error is about the whole field.
+        index: Vec<usize>,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A joint limit that is NaN, the wrong way round or too wide.
     #[error("limits: entry {} is {}; {reason}", format_index(index), readable(*value))]
     BadLimits {
@@ -137,6 +148,7 @@ impl Error {
                 "lengths".to_string()
             }
             Error::BadObjective { field, .. } => format!("objective.{field}"),
+            Error::BadScene { field, .. } => format!("scene.{field}"),
             Error::BadLimits { .. } => "limits".to_string(),
             Error::OutsideLimits { .. } => "target".to_string(),
             Error::ThreadPool(_) => "threads".to_string(),
@@ -151,6 +163,7 @@ impl Error {
             Error::Unreachable { index, .. } if !index.is_empty() => Some(index.clone()),
             Error::NonPositiveLength { index, .. } => Some(vec![*index]),
             Error::BadLimits { index, .. } => Some(index.to_vec()),
+            Error::BadScene { index, .. } if !index.is_empty() => Some(index.clone()),
             Error::OutsideLimits { joint, .. } => Some(vec![*joint]),
             _ => None,
         }

@@ -23,15 +23,16 @@ mod objective;
 mod optimize;
 mod parallel;
 mod policy;
+mod scene;
 
 #[cfg(feature = "python")]
 mod python;
 
 pub use api::{
-    forward_kinematics_into, jacobian_into, joint_points, limit_violations_into,
+    clearance_into, forward_kinematics_into, jacobian_into, joint_points, limit_violations_into,
     manipulability_into, path_shape, plan_batch_into, plan_path_into, plan_shape, pose_count,
-    solve_batch_into, solve_one, solve_one_until, solve_rows, wrap_into, PlanOut, Redundancy,
-    Single,
+    solve_batch_into, solve_one, solve_one_until, solve_rows, wrap_into, ClearanceOut, PlanOut,
+    Redundancy, Single,
 };
 pub use chain::{Chain, Vec2};
 pub use dispatch::SimdPath;
@@ -42,3 +43,4 @@ pub use layout::{check_lengths_shape, ArrayRef};
 pub use limits::{wrap, Limits, LIMIT_TOLERANCE};
 pub use objective::Objective;
 pub use policy::{starts, threads, Seeding, Unreachable, MAX_STARTS, MAX_THREADS};
+pub use scene::{nearest, Nearest, NearestKind, Scene};

@@ -20,9 +20,11 @@ pub use poses::{
     wrap_into,
 };
 
+mod clearance;
 mod poses;
 use crate::parallel::Rows;
 use crate::policy::{Seeding, Unreachable};
+pub use clearance::{clearance_into, ClearanceOut};
 
 /// Solves `target` `(2,)` from link angles `seed` `(n,)`: the kernel one row wide, the same
 /// operations as a row of [`solve_batch_into`], without the batch machinery.

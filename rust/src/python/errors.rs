@@ -45,7 +45,7 @@ impl From<Error> for PyErr {
             Error::BadOption { got, .. } => {
                 InvalidInputError::new_err((message, arg, index, got, detail))
             }
-            Error::BadObjective { .. } | Error::ReachOverflow => {
+            Error::BadObjective { .. } | Error::BadScene { .. } | Error::ReachOverflow => {
                 InvalidInputError::new_err((message, arg, index, none, detail))
             }
             Error::ThreadPool(_) => PlanarikError::new_err((message, arg, index, none, detail)),

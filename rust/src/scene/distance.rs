@@ -1,0 +1,129 @@
+//! Signed distances from a link's segment to the scene's shapes, written by hand.
+//!
+//! Why not parry2d-f64 (0.31.1, the current release, by the nalgebra authors): it answers a
+//! different question and answers it slower. Its `distance` is 0 for shapes that overlap (no
+//! signed depth; penetration needs `contact`, convex shapes only), a non-convex polygon is not
+//! one of its shapes (it would need a convex decomposition or a polyline without an inside),
+//! and it pulls in 68 crates (glamx, simba, spade, two hashbrowns) where this needs none. On
+//! the optimiser's question, 8 capsules against 8 circles plus the 21 non-neighbour link pairs
+//! of an 8-link pose, it took 15.6 us a pose against 3.9 us for these functions (4.0x; 1000
+//! random poses x 200 repetitions, release build, `benches/parry_capsules`). It no longer
+//! depends on nalgebra, so the two would not have been duplicated.
+//!
+//! Definitions (all exact up to the rounding of the last few operations):
+//! - A point's distance to a circle is `|p - c| - r`; to a polygon, its distance to the
+//!   boundary, negated inside. A segment's distance to an obstacle is the least over its
+//!   points: negative when it enters, and then minus the deepest any of its points goes.
+//! - Two segments' distance is their separation, or when they cross, minus the least
+//!   translation that pulls them apart (the Minkowski difference is the parallelogram of the
+//!   four endpoint-to-segment distances, so both are the least of those four).
+//!
+//! Which side of a line a point lies on, whether two segments meet and whether a point is in a
+//! polygon are decided exactly (Shewchuk's adaptive `orient2d`, the `robust` crate): a double
+//! product like `(b - a) x (c - a)` can round to the wrong sign for nearly collinear points,
+//! which would call a simple polygon self-intersecting, or a crossing no crossing.
+
+/// A point `(x, y)`.
+pub(crate) type Pt = [f64; 2];
+
+/// The sign of the turn `a -> b -> c`: 1 left (counter-clockwise), -1 right, 0 collinear, exactly.
+pub(crate) fn orient(a: Pt, b: Pt, c: Pt) -> i8 {
+    let coord = |p: Pt| robust::Coord { x: p[0], y: p[1] };
+    let det = robust::orient2d(coord(a), coord(b), coord(c));
+    if det > 0.0 {
+        1
+    } else if det < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Whether `p`, collinear with `a` and `b`, lies between them (comparisons only: exact).
+pub(crate) fn between(a: Pt, b: Pt, p: Pt) -> bool {
+    (0..2).all(|i| a[i].min(b[i]) <= p[i] && p[i] <= a[i].max(b[i]))
+}
+
+/// Whether the closed segments `ab` and `cd` share a point (touching and overlap included).
+pub(crate) fn segments_meet(a: Pt, b: Pt, c: Pt, d: Pt) -> bool {
+    let (o1, o2) = (orient(a, b, c), orient(a, b, d));
+    let (o3, o4) = (orient(c, d, a), orient(c, d, b));
+    if o1 * o2 < 0 && o3 * o4 < 0 {
+        return true;
+    }
+    (o1 == 0 && between(a, b, c))
+        || (o2 == 0 && between(a, b, d))
+        || (o3 == 0 && between(c, d, a))
+        || (o4 == 0 && between(c, d, b))
+}
+
+/// The distance from `p` to the segment `ab` (a point when `a == b`).
+pub(crate) fn point_segment(p: Pt, a: Pt, b: Pt) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let (px, py) = (p[0] - a[0], p[1] - a[1]);
+    let length2 = dx * dx + dy * dy;
+    let t = if length2 > 0.0 {
+        ((px * dx + py * dy) / length2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (px - t * dx).hypot(py - t * dy)
+}
+
+/// The signed distance between segments `ab` and `cd`: negative when they cross (see the
+/// module doc), 0 when they touch.
+pub(crate) fn segment_segment(a: Pt, b: Pt, c: Pt, d: Pt) -> f64 {
+    let nearest = point_segment(a, c, d)
+        .min(point_segment(b, c, d))
+        .min(point_segment(c, a, b))
+        .min(point_segment(d, a, b));
+    if segments_meet(a, b, c, d) {
+        0.0 - nearest // 0.0, not -0.0, when they touch
+    } else {
+        nearest
+    }
+}
+
+/// The signed distance from segment `ab` to the circle of centre `c` and radius `r`.
+pub(crate) fn segment_circle(a: Pt, b: Pt, c: Pt, r: f64) -> f64 {
+    point_segment(c, a, b) - r
+}
+
+/// The edges `(vertex k, vertex k + 1)` of a closed ring.
+pub(crate) fn edges(ring: &[Pt]) -> impl Iterator<Item = (Pt, Pt)> + '_ {
+    (0..ring.len()).map(move |k| (ring[k], ring[(k + 1) % ring.len()]))
+}
+
+/// Whether `p` is in the closed simple polygon `ring` (either orientation): its winding
+/// number, with every side test exact, or on the boundary.
+pub(crate) fn contains(ring: &[Pt], p: Pt) -> bool {
+    let mut winding = 0i64;
+    for (u, v) in edges(ring) {
+        let side = orient(u, v, p);
+        if side == 0 && between(u, v, p) {
+            return true;
+        }
+        if u[1] <= p[1] {
+            if v[1] > p[1] && side > 0 {
+                winding += 1;
+            }
+        } else if v[1] <= p[1] && side < 0 {
+            winding -= 1;
+        }
+    }
+    winding != 0
+}
+
+/// The signed distance from segment `ab` to the simple polygon `ring`.
+pub(crate) fn segment_polygon(a: Pt, b: Pt, ring: &[Pt]) -> f64 {
+    let meets = contains(ring, a)
+        || contains(ring, b)
+        || edges(ring).any(|(u, v)| segments_meet(a, b, u, v));
+    if meets {
+        0.0 - super::depth::deepest(a, b, ring)
+    } else {
+        edges(ring)
+            .map(|(u, v)| segment_segment(a, b, u, v))
+            .fold(f64::INFINITY, f64::min)
+    }
+}

@@ -1,0 +1,125 @@
+//! Distances on cases whose answers are known exactly, and the refusals of bad scenes.
+
+use super::distance::{segment_circle, segment_polygon, segment_segment};
+use super::*;
+
+const SQUARE: [Pt; 4] = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
+
+#[test]
+fn segments_crossing_parallel_touching_collinear_and_points() {
+    // Crossing at right angles: pulled apart by the nearest endpoint's distance, 1.
+    assert_eq!(
+        segment_segment([0.0, 0.0], [2.0, 0.0], [1.0, -1.0], [1.0, 1.0]),
+        -1.0
+    );
+    assert_eq!(
+        segment_segment([0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]),
+        1.0
+    );
+    assert_eq!(
+        segment_segment([0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]),
+        0.0
+    );
+    assert_eq!(
+        segment_segment([0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [3.0, 0.0]),
+        0.0
+    );
+    assert_eq!(
+        segment_segment([0.0, 0.0], [1.0, 0.0], [3.0, 0.0], [4.0, 0.0]),
+        2.0
+    );
+    assert_eq!(
+        segment_segment([0.0, 0.0], [0.0, 0.0], [3.0, 4.0], [3.0, 4.0]),
+        5.0
+    );
+}
+
+#[test]
+fn circles_and_polygons_signed() {
+    assert_eq!(
+        segment_circle([-1.0, 0.0], [1.0, 0.0], [0.0, 2.0], 1.0),
+        1.0
+    );
+    assert_eq!(
+        segment_circle([-1.0, 0.0], [1.0, 0.0], [0.0, 0.5], 1.0),
+        -0.5
+    );
+    // Across the square through its centre: the centre is 1 from the boundary.
+    assert_eq!(segment_polygon([-1.0, 1.0], [3.0, 1.0], &SQUARE), -1.0);
+    // Entering from the left to x = 0.5: the deepest point is the end, 0.5 in.
+    assert_eq!(segment_polygon([-1.0, 1.0], [0.5, 1.0], &SQUARE), -0.5);
+    assert_eq!(segment_polygon([-1.0, 1.0], [-0.5, 1.0], &SQUARE), 0.5);
+    assert_eq!(segment_polygon([-1.0, 3.0], [3.0, 3.0], &SQUARE), 1.0);
+    // Along an edge: touching, not inside.
+    assert_eq!(segment_polygon([0.5, 0.0], [1.5, 0.0], &SQUARE), 0.0);
+    // A point inside, either orientation.
+    let clockwise: Vec<Pt> = SQUARE.iter().rev().copied().collect();
+    assert_eq!(segment_polygon([1.0, 1.5], [1.0, 1.5], &clockwise), -0.5);
+}
+
+#[test]
+fn a_non_convex_polygon_is_entered_through_its_notch() {
+    // A U: the notch x in (1, 2), y in (1, 3) is outside.
+    let u: Vec<Pt> = vec![
+        [0.0, 0.0],
+        [3.0, 0.0],
+        [3.0, 3.0],
+        [2.0, 3.0],
+        [2.0, 1.0],
+        [1.0, 1.0],
+        [1.0, 3.0],
+        [0.0, 3.0],
+    ];
+    assert_eq!(segment_polygon([1.5, 2.0], [1.5, 2.5], &u), 0.5);
+    // Down the notch into the base: the deepest point of x = 1.5, y in [0.5, 2] is y = 0.5.
+    assert_eq!(segment_polygon([1.5, 2.0], [1.5, 0.5], &u), -0.5);
+    // Across both prongs at y = 2: each prong's middle is 0.5 from its sides.
+    assert_eq!(segment_polygon([-1.0, 2.0], [4.0, 2.0], &u), -0.5);
+}
+
+fn refused(polygon: Vec<Pt>) -> Error {
+    let scene = Scene::new(vec![], vec![SQUARE.to_vec(), polygon], vec![0.0], 0.0, true);
+    scene.unwrap_err()
+}
+
+#[test]
+fn bad_polygons_are_refused_naming_obstacle_and_vertex() {
+    let bowtie = vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
+    assert_eq!(refused(bowtie).index(), Some(vec![1, 2]));
+    let repeated = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+    assert_eq!(refused(repeated).index(), Some(vec![1, 1]));
+    let closed = vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, 0.0]];
+    assert_eq!(refused(closed).index(), Some(vec![1, 3]));
+    let folded = vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.0]];
+    assert_eq!(refused(folded).index(), Some(vec![1, 0]));
+    assert_eq!(refused(vec![[0.0, 0.0], [1.0, 0.0]]).index(), Some(vec![1]));
+    let nan = vec![[0.0, 0.0], [1.0, f64::NAN], [0.0, 1.0]];
+    let error = refused(nan);
+    assert_eq!(
+        (error.arg(), error.index()),
+        (Some("scene.polygons".into()), Some(vec![1, 1]))
+    );
+    // A vertex touching a non-adjacent edge (nearly collinear, decided exactly).
+    let touching = vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [2.0, 0.0], [0.0, 4.0]];
+    assert_eq!(refused(touching).index(), Some(vec![1, 2]));
+    let negative = Scene::new(vec![[0.0, 0.0, -1.0]], vec![], vec![0.0], 0.0, true);
+    assert_eq!(negative.unwrap_err().index(), Some(vec![0, 2]));
+    let radius = Scene::new(vec![], vec![], vec![0.1, 0.1, 0.1], 0.0, true).unwrap();
+    assert!(radius.check_links(3).is_ok() && radius.check_links(4).is_err());
+}
+
+#[test]
+fn a_folded_arm_whose_links_1_and_3_cross() {
+    // Link 1 is x = 1, y in [0, 1]; link 3 runs from (0.5, 0.5) to (1.5, 0.5), crossing it at
+    // (1, 0.5), each endpoint 0.5 from the other link.
+    let points = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.5, 0.5], [1.5, 0.5]];
+    let scene = Scene::new(vec![], vec![], vec![0.0], 0.0, true).unwrap();
+    let found = nearest(&scene, &points);
+    assert_eq!(
+        (found.kind, found.link, found.other),
+        (Some(NearestKind::Link), 1, 3)
+    );
+    assert_eq!(found.distance, -0.5);
+    let apart = Scene::new(vec![], vec![], vec![0.0], 0.0, false).unwrap();
+    assert_eq!(nearest(&apart, &points).kind, None);
+}

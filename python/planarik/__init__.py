@@ -35,6 +35,7 @@ from .results import (
     Solution,
     SolveBatchResult,
 )
+from .scene import KIND_LINK, KIND_OBSTACLE, Clearance, Scene, clearance
 from .seeding import Seeding
 from .timing import Trajectory, retime
 
@@ -44,6 +45,9 @@ __all__ = [
     "STATUS_OUTSIDE_LIMITS",
     "STATUS_SOLVED",
     "STATUS_UNREACHABLE",
+    "KIND_LINK",
+    "KIND_OBSTACLE",
+    "Clearance",
     "InvalidDTypeError",
     "InvalidInputError",
     "JointLimitError",
@@ -58,10 +62,12 @@ __all__ = [
     "UnreachableTargetError",
     "__version__",
     "Comparison",
+    "Scene",
     "Seeding",
     "SeedingSummary",
     "Summary",
     "Trajectory",
+    "clearance",
     "compare",
     "forward_kinematics",
     "limit_violations",

@@ -26,6 +26,7 @@ from .results import (
     Solution,
     SolveBatchResult,
 )
+from .scene import Clearance, Scene
 
 if TYPE_CHECKING:  # pragma: no cover
     from .urdf.frame import Frame
@@ -193,6 +194,13 @@ class PlanarArm:
         :meth:`jacobian` by ``wrt`` (the two measures differ; "link", the paper's, has the
         maximum ``sum(l**2) / 2``). ``threads`` as in :meth:`solve_batch`."""
         return self._core.manipulability(as_float_array("q", q), wrt=wrt, threads=threads)
+
+    def clearance(self, q: np.ndarray, scene: Scene, *, threads: int | None = None) -> Clearance:
+        """How near link angles ``q`` ``(..., n)`` come to ``scene``: the signed distances and
+        what is nearest, ``(...)`` each (see :mod:`planarik.scene`). ``threads`` as in
+        :meth:`solve_batch`; the same bits on any number."""
+        arrays = _core.clearance(self._core, as_float_array("q", q), scene, threads=threads)
+        return Clearance(*arrays)
 
     def jacobian(self, q: np.ndarray, *, wrt: str = "link") -> np.ndarray:
         """The end effector's Jacobian ``(..., 2, n)`` at link angles ``q`` ``(..., n)``: how it

@@ -51,7 +51,7 @@ fn objective_of<'o>(
 /// validated once.
 #[pyclass(frozen, module = "planarik._core")]
 pub(crate) struct Arm {
-    chain: Chain,
+    pub(crate) chain: Chain,
     lengths: Vec<f64>,
     limits: Option<Limits>,
 }

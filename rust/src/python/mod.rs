@@ -7,6 +7,7 @@ mod arm;
 mod convert;
 mod errors;
 mod objective;
+mod scene;
 
 use crate::dispatch::SimdPath;
 use pyo3::prelude::*;
@@ -47,6 +48,8 @@ mod _core {
     use super::errors::ErrorDetail;
     #[pymodule_export]
     use super::objective::PyObjective;
+    #[pymodule_export]
+    use super::scene::{clearance, PyScene};
     #[pymodule_export]
     use super::{set_simd_path, simd_path, simd_paths};
 

@@ -737,7 +737,9 @@ def test_one_input(data: bytes) -> None:
     run_case(make_case(AtherisSource(data)))
 
 
-def main(argv: list[str]) -> None:
+def main(argv: list[str], one_input: Callable[[bytes], None] = test_one_input, corpus=CORPUS):
+    """Runs atheris on ``one_input`` with libFuzzer's flags ``argv``: findings saved under
+    ``fuzz/artifacts/``, new inputs kept in ``corpus`` unless a corpus or input is named."""
     import atheris
 
     args = list(argv)
@@ -745,10 +747,10 @@ def main(argv: list[str]) -> None:
         ARTIFACTS.mkdir(exist_ok=True)
         args.insert(1, f"-artifact_prefix={ARTIFACTS}{os.sep}")
     if not any(not a.startswith("-") for a in args[1:]):  # no corpus or input named: ours
-        CORPUS.mkdir(parents=True, exist_ok=True)
-        args.append(str(CORPUS))
+        corpus.mkdir(parents=True, exist_ok=True)
+        args.append(str(corpus))
     atheris.instrument_all()  # this harness's choices too (and numpy's Python), as coverage
-    atheris.Setup(args, test_one_input)
+    atheris.Setup(args, one_input)
     atheris.Fuzz()
 
 

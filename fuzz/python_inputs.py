@@ -63,11 +63,11 @@ else:
     import planarik
     import planarik.timing
     import planarik.urdf.read
-from python_api import AtherisSource, Source  # noqa: E402 - the same choices as the API fuzzer
+import python_api  # noqa: E402 - the same choices and runner as the API fuzzer
+from python_api import AtherisSource, Source  # noqa: E402
 
 from planarik.results import Plan  # noqa: E402
 
-ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
 CORPUS = Path(__file__).resolve().parent / "corpus" / "python_inputs"
 SCRATCH = Path(tempfile.mkdtemp(prefix="planarik-fuzz-inputs-"))
 atexit.register(shutil.rmtree, SCRATCH, True)
@@ -833,18 +833,7 @@ def test_one_input(data: bytes) -> None:
 
 
 def main(argv: list[str]) -> None:
-    import atheris
-
-    args = list(argv)
-    if not any(a.startswith("-artifact_prefix=") for a in args[1:]):
-        ARTIFACTS.mkdir(exist_ok=True)
-        args.insert(1, f"-artifact_prefix={ARTIFACTS}{os.sep}")
-    if not any(not a.startswith("-") for a in args[1:]):  # no corpus or input named: ours
-        CORPUS.mkdir(parents=True, exist_ok=True)
-        args.append(str(CORPUS))
-    atheris.instrument_all()
-    atheris.Setup(args, test_one_input)
-    atheris.Fuzz()
+    python_api.main(argv, test_one_input, CORPUS)
 
 
 if __name__ == "__main__":

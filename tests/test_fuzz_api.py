@@ -8,34 +8,16 @@ The ``ci`` profile's 200 examples per test run in a few seconds.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
+from fuzz_harness import hypothesis_source, load
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-HARNESS = Path(__file__).resolve().parents[1] / "fuzz" / "python_api.py"
-_spec = importlib.util.spec_from_file_location("planarik_fuzz_python_api", HARNESS)
-api = importlib.util.module_from_spec(_spec)
-sys.modules[_spec.name] = api  # dataclasses look their module up by name
-_spec.loader.exec_module(api)
-
-
-class HypothesisSource(api.Source):
-    def __init__(self, data) -> None:
-        self._data = data
-
-    def int(self, lo, hi):
-        return self._data.draw(st.integers(lo, hi))
-
-    def float(self):
-        return self._data.draw(st.floats(allow_nan=True, allow_infinity=True))
+api = load("python_api")
 
 
 def _fuzz(data, function=None):
-    source = HypothesisSource(data)
+    source = hypothesis_source(api, data)
     if function is not None:  # pin the function: every test covers its own
         source.pick = _pinned(source.pick, function)
     case = api.make_case(source)

@@ -7,34 +7,16 @@ longer; see its docstring); here Hypothesis makes the choices, so a failure shri
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
+from fuzz_harness import hypothesis_source, load
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 pytest.importorskip("yourdfpy")
 pytest.importorskip("toppra")
 
-HARNESS = Path(__file__).resolve().parents[1] / "fuzz" / "python_inputs.py"
-_spec = importlib.util.spec_from_file_location("planarik_fuzz_python_inputs", HARNESS)
-inputs = importlib.util.module_from_spec(_spec)
-sys.modules[_spec.name] = inputs  # dataclasses look their module up by name
-_spec.loader.exec_module(inputs)
-
-
-class HypothesisSource(inputs.Source):
-    def __init__(self, data) -> None:
-        self._data = data
-
-    def int(self, lo, hi):
-        return self._data.draw(st.integers(lo, hi))
-
-    def float(self):
-        return self._data.draw(st.floats(allow_nan=True, allow_infinity=True))
+inputs = load("python_inputs")
 
 
 FUZZ = settings(
@@ -51,7 +33,7 @@ FUZZ = settings(
 @FUZZ
 @given(data=st.data())
 def test_each_input_class_raises_a_planarik_error_or_is_correct(input_class, data):
-    inputs.run_case(inputs.make_case(HypothesisSource(data), input_class))
+    inputs.run_case(inputs.make_case(hypothesis_source(inputs, data), input_class))
 
 
 # --- the property itself: it knows a fault when it sees one --------------------------------------

@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import argparse
 import re
-import signal
 import sys
 from collections.abc import Sequence
 
 from planarik_cli import EXIT_INTERRUPTED as EXIT_INTERRUPTED  # re-exported: part of the API
-from planarik_cli import catch_sigint_once, interrupted, interrupted_by
+from planarik_cli import interruptible
 
 from ._core import __version__
 from .commands import batch, paper, plan
@@ -41,21 +40,15 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     0 on success, 2 with a one-line message on bad input, 130 after Ctrl-C.
     """
-    previous = None
-    try:
-        previous = catch_sigint_once()
+
+    def run() -> int:
         parser = build_parser()
         args = parser.parse_args(
             join_negative_values(parser, sys.argv[1:] if argv is None else argv)
         )
         return int(args.func(args))
-    except BaseException as exc:
-        if interrupted_by(exc):
-            return interrupted()
-        raise
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+
+    return interruptible(run)
 
 
 # A value that starts with a minus sign: a number (-2, -.5, -1e3, -inf, -nan) and whatever follows

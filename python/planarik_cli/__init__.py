@@ -22,14 +22,24 @@ EXIT_INTERRUPTED = 130
 def main() -> int:
     """Import and run :func:`planarik.cli.main`; Ctrl-C at any moment ends with status 130, even
     when the code it interrupts turned it into another exception."""
+    return interruptible(_run)
+
+
+def _run() -> int:
+    from planarik.cli import main as run
+
+    return run()
+
+
+def interruptible(body) -> int:
+    """``body()``, the exit status it returns; after Ctrl-C, ``interrupted`` on stderr and 130
+    (:func:`catch_sigint_once` while it runs, the handler before it restored after)."""
     previous = None
     try:  # signal and threading are imported in here, where a Ctrl-C is caught already
         import signal
 
         previous = catch_sigint_once()
-        from planarik.cli import main as run
-
-        return run()
+        return body()
     except BaseException as exc:
         if interrupted_by(exc):
             return interrupted()

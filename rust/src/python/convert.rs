@@ -12,9 +12,12 @@ use numpy::{
     IntoPyArray, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
     PyUntypedArrayMethods,
 };
+use pyo3::basic::CompareOp;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
+use pyo3::pyclass::boolean_struct::True;
 use pyo3::types::{PyBool, PyInt, PyString, PyTuple};
+use pyo3::PyClass;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Mutex;
 
@@ -86,6 +89,28 @@ pub(crate) fn threads(value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize
         Some(v) if v.is_none() => Ok(None),
         Some(v) => count(v, |k| policy::threads(Some(k))),
     }
+}
+
+/// `==` and `!=` of a frozen value with `other`, by `same` on the other's core value; other
+/// types and orders are NotImplemented, as Python's own values do.
+pub(crate) fn equality<T>(
+    other: &Bound<'_, PyAny>,
+    op: CompareOp,
+    same: impl FnOnce(&T) -> bool,
+) -> PyResult<Py<PyAny>>
+where
+    T: PyClass<Frozen = True> + Sync,
+{
+    let py = other.py();
+    let Ok(other) = other.cast::<T>() else {
+        return Ok(py.NotImplemented());
+    };
+    let equal = match op {
+        CompareOp::Eq => same(other.get()),
+        CompareOp::Ne => !same(other.get()),
+        _ => return Ok(py.NotImplemented()),
+    };
+    Ok(PyBool::new(py, equal).to_owned().into_any().unbind())
 }
 
 /// The planarik internal error for a panic: no panic crosses into Python.

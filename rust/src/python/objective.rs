@@ -1,7 +1,7 @@
 //! `planarik.Objective`: a frozen value made and checked by the core once, compared, hashed and
 //! pickled by its fields, and checked against each arm it is used with (the rest pose's length).
 
-use super::convert::{entries, F64Array};
+use super::convert::{entries, equality, F64Array};
 use crate::kernel::Wrt;
 use crate::{Error, Objective};
 use numpy::PyUntypedArrayMethods;
@@ -153,16 +153,7 @@ impl PyObjective {
     }
 
     fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        let py = other.py();
-        let Ok(other) = other.cast::<PyObjective>() else {
-            return Ok(py.NotImplemented());
-        };
-        let same = self.0 == other.get().0;
-        match op {
-            CompareOp::Eq => Ok(same.into_pyobject(py)?.to_owned().into_any().unbind()),
-            CompareOp::Ne => Ok((!same).into_pyobject(py)?.to_owned().into_any().unbind()),
-            _ => Ok(py.NotImplemented()),
-        }
+        equality::<PyObjective>(other, op, |other| self.0 == other.0)
     }
 
     fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {

@@ -3,7 +3,9 @@
 //! nearest obstacle or link pair of each pose, computed with the GIL released.
 
 use super::arm::Arm;
-use super::convert::{borrow, detached, entries, slice_mut, threads, writer, zeros, F64Array, Out};
+use super::convert::{
+    borrow, detached, entries, equality, slice_mut, threads, writer, zeros, F64Array, Out,
+};
 use crate::api::{self, ClearanceOut};
 use crate::layout::format_shape;
 use crate::{Error, Scene};
@@ -141,16 +143,7 @@ impl PyScene {
     }
 
     fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        let py = other.py();
-        let Ok(other) = other.cast::<PyScene>() else {
-            return Ok(py.NotImplemented());
-        };
-        let same = self.0 == other.get().0;
-        match op {
-            CompareOp::Eq => Ok(same.into_pyobject(py)?.to_owned().into_any().unbind()),
-            CompareOp::Ne => Ok((!same).into_pyobject(py)?.to_owned().into_any().unbind()),
-            _ => Ok(py.NotImplemented()),
-        }
+        equality::<PyScene>(other, op, |other| self.0 == other.0)
     }
 
     fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {

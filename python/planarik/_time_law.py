@@ -9,8 +9,19 @@ import math
 
 import numpy as np
 
-from .errors import PlanarikError
+from .errors import InvalidInputError, PlanarikError
 
+_SPEED_RANGE = (-80, 14)
+"""log2 of the path speeds toppra is given: ``s'^2`` from 2^-80 (well above underflow: below it
+toppra's ``s'`` vanishes and the duration is infinite) to ``s''`` at 2^14 (toppra finds no law
+for a straight line from ``s''`` = 2^17 on, measured: a 2^-17 rad motion at 1 rad/s^2; it caps
+``s'`` near 1e8 too)."""
+_SLOWEST = -14
+"""log2 of the least ``s''`` toppra is given: its absolute tolerances make the law slower than
+the limits allow below about 1e-4, and it found none for a turn at ``s''`` = 2^-32 (measured)."""
+_SPEED_TARGET = 10
+"""log2 of the ``s''`` a rescaled problem gets: there toppra's absolute tolerances (1e-8 on
+``s'^2``) cost less than 1e-8 of the duration (about 3e-6 / s'' measured on a straight line)."""
 GRID_POINTS = 2000
 """About how many grid points toppra's TOPP-RA gets for a path (at least one per spline piece)."""
 _TIME_MARGIN = 1e-12
@@ -33,6 +44,31 @@ _NEVER_BINDS = 60
 speeds stay below ``2^10`` and a spline's ``|theta'(s)|`` below a few ``L``, so a velocity
 limit ``L 2^60`` (an acceleration limit ``L 2^120``, room for the spline's curvature too) never
 binds; what is cut is a limit far above every other, which would overflow toppra's squares."""
+
+
+def time_exponent(length: float, vmax: np.ndarray, amax: np.ndarray) -> int:
+    """The power of two, as time unit, that puts toppra's path speeds in ``_SPEED_RANGE``: 0
+    (seconds) when they are in it already, so that ordinary limits are solved as given.
+
+    With ``s`` the path length scaled to [0, 1], the limits allow about ``s'^2 = (v / L)^2`` and
+    ``s'' = a / L`` (L the joint-space length, v and a the smallest limits); a time unit of
+    2^k s multiplies both by 2^(2k). Computed in log2, so that no ratio overflows."""
+    log_length = math.log2(length)
+    log_u = math.log2(float(amax.min())) - log_length
+    log_x = min(2 * (math.log2(float(vmax.min())) - log_length), log_u + 1)
+    lowest, highest = _SPEED_RANGE
+    k_min, k_max = math.ceil((lowest - log_x) / 2), math.floor((highest - log_u) / 2)
+    k_min = max(k_min, math.ceil((_SLOWEST - log_u) / 2))
+    if k_min > k_max:
+        raise InvalidInputError(
+            f"max_velocity: {float(vmax.min()):g} rad/s is too slow next to max_acceleration "
+            f"{float(amax.min()):g} rad/s^2 on this {length:.3g} rad motion: speeding up would "
+            f"take a 2^{log_x - log_u:.0f} part of it, below what floating point resolves",
+            "max_velocity",
+        )
+    if k_min <= 0 <= k_max:
+        return 0
+    return min(max(math.floor((_SPEED_TARGET - log_u) / 2), k_min), k_max)
 
 
 @contextlib.contextmanager

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from ._convert import as_float_array
-from ._time_law import GRID_POINTS, TimeLaw, time_law
+from ._time_law import GRID_POINTS, TimeLaw, time_exponent, time_law
 from .angles import to_joint_angles, to_link_angles
 from .errors import InvalidInputError, PlanarikError, ShapeError
 
@@ -62,17 +62,6 @@ _RESOLVED = 1e-7
 that the time law resolves: toppra found no law with steps of 1e-8 of the length, measured,
 and did with 1e-7. A shorter step is refused, naming its point: merging it would move a pose the
 trajectory must pass through."""
-_SPEED_RANGE = (-80, 14)
-"""log2 of the path speeds toppra is given: ``s'^2`` from 2^-80 (well above underflow: below it
-toppra's ``s'`` vanishes and the duration is infinite) to ``s''`` at 2^14 (toppra finds no law
-for a straight line from ``s''`` = 2^17 on, measured: a 2^-17 rad motion at 1 rad/s^2; it caps
-``s'`` near 1e8 too)."""
-_SLOWEST = -14
-"""log2 of the least ``s''`` toppra is given: its absolute tolerances make the law slower than
-the limits allow below about 1e-4, and it found none for a turn at ``s''`` = 2^-32 (measured)."""
-_SPEED_TARGET = 10
-"""log2 of the ``s''`` a rescaled problem gets: there toppra's absolute tolerances (1e-8 on
-``s'^2``) cost less than 1e-8 of the duration (about 3e-6 / s'' measured on a straight line)."""
 _STATUS_NAMES = {0: "solved", 1: "clamped", 3: "outside the joint limits"}
 
 
@@ -208,7 +197,7 @@ def retime(
     _refuse_unresolved(plan, chord, length[-1], np.flatnonzero(keep))
     s_knots = length / length[-1]
     s_knots[-1] = 1.0
-    exponent = _time_exponent(length[-1], vmax, amax)
+    exponent = time_exponent(length[-1], vmax, amax)
     law = time_law(s_knots, knots, vmax, amax, exponent, length[-1])
     if step is None:
         times, knot_sample = law.knot_times, np.arange(len(knots))
@@ -248,31 +237,6 @@ def _distinct(theta: np.ndarray) -> np.ndarray:
         else:
             last = theta[i]
     return keep
-
-
-def _time_exponent(length: float, vmax: np.ndarray, amax: np.ndarray) -> int:
-    """The power of two, as time unit, that puts toppra's path speeds in ``_SPEED_RANGE``: 0
-    (seconds) when they are in it already, so that ordinary limits are solved as given.
-
-    With ``s`` the path length scaled to [0, 1], the limits allow about ``s'^2 = (v / L)^2`` and
-    ``s'' = a / L`` (L the joint-space length, v and a the smallest limits); a time unit of
-    2^k s multiplies both by 2^(2k). Computed in log2, so that no ratio overflows."""
-    log_length = math.log2(length)
-    log_u = math.log2(float(amax.min())) - log_length
-    log_x = min(2 * (math.log2(float(vmax.min())) - log_length), log_u + 1)
-    lowest, highest = _SPEED_RANGE
-    k_min, k_max = math.ceil((lowest - log_x) / 2), math.floor((highest - log_u) / 2)
-    k_min = max(k_min, math.ceil((_SLOWEST - log_u) / 2))
-    if k_min > k_max:
-        raise InvalidInputError(
-            f"max_velocity: {float(vmax.min()):g} rad/s is too slow next to max_acceleration "
-            f"{float(amax.min()):g} rad/s^2 on this {length:.3g} rad motion: speeding up would "
-            f"take a 2^{log_x - log_u:.0f} part of it, below what floating point resolves",
-            "max_velocity",
-        )
-    if k_min <= 0 <= k_max:
-        return 0
-    return min(max(math.floor((_SPEED_TARGET - log_u) / 2), k_min), k_max)
 
 
 def _link_angles(plan: Any, allow_status: Any) -> np.ndarray:

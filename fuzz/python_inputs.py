@@ -35,6 +35,7 @@ A finding is saved as ``fuzz/artifacts/crash-<sha1>`` and the run exits non-zero
 from __future__ import annotations
 
 import atexit
+import collections
 import contextlib
 import io
 import logging
@@ -714,6 +715,12 @@ def _retime_case(timing: Timing, first: Any, follow: Callable | None = None) -> 
             spread = math.log2(float(limits.max())) - math.log2(float(limits.min()))
             if spread > 199:  # per-joint limits over 2^200 apart (retime's docstring)
                 return
+        if type(error) is planarik.PlanarikError and "toppra found no time law" in str(error):
+            # A known limit, not a pass: toppra finds no law for some feasible motions (a joint
+            # that barely moves under a binding per-joint limit, fuzz/README.md "Known limits",
+            # tests/test_fuzz_findings.py's strict xfail). It is still a PlanarikError, one line.
+            KNOWN_LIMITS["toppra found no time law"] += 1
+            return
         assert error.arg == "max_velocity", "good input refused"
         # v^2 / (a L) under about 2^-100 may be refused (retime's docstring): with margin.
         assert _speed_ratio_log2(timing) < -96, "limits refused as too far apart, but are not"
@@ -725,6 +732,10 @@ def _retime_case(timing: Timing, first: Any, follow: Callable | None = None) -> 
             _check_dt(timing, traj, first)
 
     return Case(timing.describe(), call, check, refused, follow)
+
+
+KNOWN_LIMITS: collections.Counter = collections.Counter()
+"""How often each known limit of planarik was met by a good input (not a finding)."""
 
 
 def _has_unresolved_step(timing: Timing) -> bool:

@@ -310,3 +310,26 @@ def test_a_malformed_urdf_file_is_refused_in_one_line(tmp_path):
     with pytest.raises(planarik.urdf.URDFError, match="is not well-formed XML") as caught:
         planarik.urdf.read_urdf(path)
     assert "\n" not in str(caught.value)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=planarik.PlanarikError,
+    reason="known limit: toppra finds no time law when a joint that barely moves has a binding "
+    "per-joint acceleration limit (fuzz/python_inputs.py)",
+)
+def test_a_joint_that_barely_moves_under_a_binding_limit_is_timed():
+    pytest.importorskip("toppra", reason="needs toppra (planarik[timing])")
+    # Joint 4 moves 1e-3 rad, then stays; its acceleration limit 2^-10 makes it the slowest:
+    # rest to rest it needs 2 sqrt(1e-3 / 2^-10) = 2.02 s (the others 1.71 s at 1 rad/s^2).
+    q = np.array(
+        [
+            [-3.13898199009466, -1.0611357506030246, 0.1671924194313952, 0.1671924194313952],
+            [-3.50598199009466, -1.4281357506030246, -0.3328075805686048, -0.3318075805686048],
+            [-3.87298199009466, -1.7951357506030245, -0.6998075805686048, -0.6988075805686048],
+        ]
+    )
+    amax = np.array([1.0, 1.0, 1.0, 2.0**-10])
+    trajectory = planarik.retime(q, max_velocity=1.0, max_acceleration=amax)
+    assert trajectory.duration >= 2 * np.sqrt(1e-3 / 2.0**-10) * (1 - 1e-9)
+    assert (np.abs(trajectory.joint_accelerations) <= amax).all()

@@ -13,8 +13,8 @@ from fuzz_harness import hypothesis_source, load
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-pytest.importorskip("yourdfpy")
-pytest.importorskip("toppra")
+pytest.importorskip("yourdfpy", reason="the URDF input class needs yourdfpy (planarik[urdf])")
+pytest.importorskip("toppra", reason="the retime input class needs toppra (planarik[timing])")
 
 inputs = load("python_inputs")
 

@@ -3,6 +3,7 @@
 //! objective value ([`objective`]), errors as exceptions ([`errors`]), and the conversions and
 //! the GIL-free runner they share ([`convert`]).
 
+mod angles;
 mod arm;
 mod convert;
 mod errors;
@@ -43,7 +44,9 @@ fn set_simd_path(name: Option<&str>) -> PyResult<()> {
 #[pymodule]
 mod _core {
     #[pymodule_export]
-    use super::arm::{limit_violations, wrap_angles, Arm};
+    use super::angles::{limit_violations, wrap_angles};
+    #[pymodule_export]
+    use super::arm::Arm;
     #[pymodule_export]
     use super::errors::ErrorDetail;
     #[pymodule_export]

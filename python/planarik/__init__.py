@@ -17,6 +17,7 @@ from .arm import PlanarArm
 from .batch import forward_kinematics, manipulability, plan_batch, solve_batch
 from .compare import Comparison, SeedingSummary, Summary, compare
 from .errors import (
+    CollisionError,
     InvalidDTypeError,
     InvalidInputError,
     JointLimitError,
@@ -27,6 +28,7 @@ from .errors import (
 from .objective import Objective
 from .results import (
     STATUS_CLAMPED,
+    STATUS_COLLISION,
     STATUS_OUTSIDE_LIMITS,
     STATUS_SOLVED,
     STATUS_UNREACHABLE,
@@ -42,12 +44,14 @@ from .timing import Trajectory, retime
 __all__ = [
     "LIMIT_TOLERANCE",
     "STATUS_CLAMPED",
+    "STATUS_COLLISION",
     "STATUS_OUTSIDE_LIMITS",
     "STATUS_SOLVED",
     "STATUS_UNREACHABLE",
     "KIND_LINK",
     "KIND_OBSTACLE",
     "Clearance",
+    "CollisionError",
     "InvalidDTypeError",
     "InvalidInputError",
     "JointLimitError",

@@ -106,6 +106,7 @@ class Arm:
         unreachable: object,
         objective: object = None,
         starts: object,
+        scene: object = None,
     ) -> tuple[_Array, _Array, int]: ...
     def solve_batch(
         self,
@@ -116,6 +117,7 @@ class Arm:
         threads: object = None,
         objective: object = None,
         starts: object,
+        scene: object = None,
     ) -> tuple[_Array, npt.NDArray[np.uint8]]: ...
     def plan_batch(
         self,
@@ -127,6 +129,7 @@ class Arm:
         threads: object = None,
         objective: object = None,
         starts: object,
+        scene: object = None,
     ) -> tuple[_Array, _Array, npt.NDArray[np.uint8]]: ...
     def plan(
         self,
@@ -137,6 +140,7 @@ class Arm:
         unreachable: object,
         objective: object = None,
         starts: object,
+        scene: object = None,
     ) -> tuple[_Array, _Array, npt.NDArray[np.uint8]]: ...
     def manipulability(self, q: _Array, *, wrt: object, threads: object = None) -> _Array: ...
     def forward_kinematics(self, q: _Array, *, threads: object = None) -> _Array: ...
@@ -146,6 +150,9 @@ def wrap_angles(angles: _Array) -> _Array: ...
 def clearance(
     arm: Arm, q: _Array, scene: Scene, *, threads: int | None = None
 ) -> tuple[_Array, npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int64]]: ...
+def transitions(
+    arm: Arm, q0: _Array, q: _Array, scene: Scene, *, threads: int | None = None
+) -> npt.NDArray[np.bool_]: ...
 def limit_violations(theta: _Array, limits: _Array) -> _Array: ...
 def simd_path() -> str: ...
 def simd_paths() -> tuple[str, ...]: ...

@@ -217,14 +217,16 @@ class PlanarArm:
         *,
         objective: Objective | None = None,
         starts: int = 1,
+        scene: Scene | None = None,
     ) -> Solution:
         """Solve one target from the seed configuration.
 
         ``target`` (2,) and ``seed`` (n,) link angles; ``unreachable`` ("raise" by default:
         :class:`UnreachableTargetError` with the distance and the workspace annulus),
-        ``objective`` and ``starts`` as in :meth:`solve_batch`. Returns a :class:`Solution`;
-        raises :class:`JointLimitError` (naming the joint) when the arm has limits and no pose
-        within them was found.
+        ``objective``, ``starts`` and ``scene`` as in :meth:`solve_batch`. Returns a
+        :class:`Solution`; raises :class:`JointLimitError` (naming the joint) when the arm has
+        limits and no pose within them was found, and :class:`CollisionError` (naming the link
+        and the obstacle or other link) when no pose clear of the scene was found.
         """
         q, points, status = self._core.solve(
             as_float_array("seed", seed),
@@ -232,6 +234,7 @@ class PlanarArm:
             unreachable=unreachable,
             objective=objective,
             starts=starts,
+            scene=scene,
         )
         return Solution(q, points, status)
 
@@ -244,6 +247,7 @@ class PlanarArm:
         threads: int | None = None,
         objective: Objective | None = None,
         starts: int = 1,
+        scene: Scene | None = None,
     ) -> SolveBatchResult:
         """Solve many targets, each from its seed configuration.
 
@@ -267,6 +271,12 @@ class PlanarArm:
             With an objective or limits: ``starts - 1`` extra starting poses (a fixed
             low-discrepancy set inside the limits), keeping the best. With neither, ignored:
             the result is bitwise the plain sweep's.
+        scene : Scene or None
+            Keep clear of these obstacles (and, with ``self_collision``, of itself): a hard
+            constraint. The end effector stays exact; a pose that keeps clear (within the
+            limits) is returned with its status, else status 4 and the least-penetrating pose
+            found. A target (or the base) closer to an obstacle than the last (first) link's
+            radius and the clearance is status 4 at once. None: bitwise today's results.
 
         With :attr:`limits`, every pose returned keeps them, or has status 3 and is the
         least-violating pose found; without an objective, the limit-satisfying pose nearest
@@ -284,6 +294,7 @@ class PlanarArm:
             threads=threads,
             objective=objective,
             starts=starts,
+            scene=scene,
         )
         return SolveBatchResult(q, status)
 
@@ -297,6 +308,7 @@ class PlanarArm:
         threads: int | None = None,
         objective: Objective | None = None,
         starts: int = 1,
+        scene: Scene | None = None,
     ) -> PlanBatchResult:
         """Plan many paths of end-effector points.
 
@@ -310,7 +322,7 @@ class PlanarArm:
             ``"initial"`` (the paper's) solves every point from ``q0``; ``"previous"`` (the
             Sheng et al. 2006 baseline) solves each point from the previous point's solution,
             skipping unreachable points.
-        unreachable, threads, objective, starts
+        unreachable, threads, objective, starts, scene
             As in :meth:`solve_batch`, for every path point. "previous" seeding warm-starts
             each point from the previous point's chosen pose.
 
@@ -318,18 +330,24 @@ class PlanarArm:
         -------
         PlanBatchResult
             ``link_angles`` (B, M, n), ``manipulability`` (B, M), ``status`` (B, M); one path
-            and one ``q0`` give B = 1.
+            and one ``q0`` give B = 1. With a scene, ``transition_clear`` (B, M) says where
+            the straight motion in link angles into a point is certified clear.
         """
+        q0 = as_float_array("q0", q0)
         q, m, status = self._core.plan_batch(
-            as_float_array("q0", q0),
+            q0,
             as_float_array("paths", paths),
             seeding=seeding,
             unreachable=unreachable,
             threads=threads,
             objective=objective,
             starts=starts,
+            scene=scene,
         )
-        return PlanBatchResult(q, m, status)
+        if scene is None:
+            return PlanBatchResult(q, m, status)
+        clear = _core.transitions(self._core, q0, q, scene, threads=threads)
+        return PlanBatchResult(q, m, status, clear)
 
     def plan(
         self,
@@ -340,27 +358,34 @@ class PlanarArm:
         *,
         objective: Objective | None = None,
         starts: int = 1,
+        scene: Scene | None = None,
     ) -> Plan:
         """Plan the end effector along ``path`` from the initial configuration ``q0``.
 
         ``q0`` (n,) link angles and ``path`` (M, 2) points (e.g. from :mod:`planarik.paths`);
-        ``seeding``, ``unreachable``, ``objective`` and ``starts`` as in :meth:`plan_batch`.
-        Returns a :class:`Plan`.
+        ``seeding``, ``unreachable``, ``objective``, ``starts`` and ``scene`` as in
+        :meth:`plan_batch`. Returns a :class:`Plan` (with ``scene`` and ``transition_clear``
+        when planned in a scene).
         """
         path = as_float_array("path", path)
+        q0 = as_float_array("q0", q0)
         q, m, status = self._core.plan(
-            as_float_array("q0", q0),
+            q0,
             path,
             seeding=seeding,
             unreachable=unreachable,
             objective=objective,
             starts=starts,
+            scene=scene,
         )
         points = np.full((len(path), self.n + 1, 2), np.nan)
         solved = status != STATUS_UNREACHABLE
         if solved.any():
             points[solved] = self.forward_kinematics(q[solved])
-        return Plan(self.lengths, path.copy(), q, points, m, status, seeding)
+        if scene is None:
+            return Plan(self.lengths, path.copy(), q, points, m, status, seeding)
+        clear = _core.transitions(self._core, q0, q, scene)
+        return Plan(self.lengths, path.copy(), q, points, m, status, seeding, scene, clear)
 
     @classmethod
     def from_urdf(

@@ -17,8 +17,10 @@ import numpy as np
 
 from .arm import PlanarArm
 from .objective import Objective
+from .scene import Scene
 from .results import (
     STATUS_CLAMPED,
+    STATUS_COLLISION,
     STATUS_OUTSIDE_LIMITS,
     STATUS_SOLVED,
     STATUS_UNREACHABLE,
@@ -28,6 +30,7 @@ from .results import (
 
 __all__ = [
     "STATUS_CLAMPED",
+    "STATUS_COLLISION",
     "STATUS_OUTSIDE_LIMITS",
     "STATUS_SOLVED",
     "STATUS_UNREACHABLE",
@@ -50,11 +53,18 @@ def solve_batch(
     objective: Objective | None = None,
     limits: np.ndarray | None = None,
     starts: int = 1,
+    scene: Scene | None = None,
 ) -> SolveBatchResult:
     """Solve many targets, each from its seed: :meth:`PlanarArm.solve_batch` of the arm of
     ``lengths`` (n,) with ``limits`` (n, 2) or None; seeds (n,) or (B, n), targets (B, 2)."""
     return PlanarArm(lengths, limits).solve_batch(
-        seeds, targets, unreachable=unreachable, threads=threads, objective=objective, starts=starts
+        seeds,
+        targets,
+        unreachable=unreachable,
+        threads=threads,
+        objective=objective,
+        starts=starts,
+        scene=scene,
     )
 
 
@@ -69,6 +79,7 @@ def plan_batch(
     objective: Objective | None = None,
     limits: np.ndarray | None = None,
     starts: int = 1,
+    scene: Scene | None = None,
 ) -> PlanBatchResult:
     """Plan many paths: :meth:`PlanarArm.plan_batch` of the arm of ``lengths`` (n,) with
     ``limits`` (n, 2) or None; q0 (n,) or (B, n), paths (M, 2) or (B, M, 2)."""
@@ -80,6 +91,7 @@ def plan_batch(
         threads=threads,
         objective=objective,
         starts=starts,
+        scene=scene,
     )
 
 

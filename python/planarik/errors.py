@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = [
+    "CollisionError",
     "InvalidDTypeError",
     "JointLimitError",
     "InvalidInputError",
@@ -118,3 +119,27 @@ class JointLimitError(PlanarikError, ValueError):
     _FACTS = ("joint", "violation")
     joint: int = 0
     violation: float = 0.0
+
+
+class CollisionError(PlanarikError, ValueError):
+    """A target is in reach (and within the joint limits, if any), but no pose clear of the
+    scene was found.
+
+    Attributes
+    ----------
+    value : float
+        The least-penetrating pose's signed distance to what it comes nearest (the radii
+        subtracted; below the scene's clearance, negative where they overlap).
+    kind : str
+        ``"obstacle"`` or ``"link"``: what that is.
+    link : int
+        The link that comes nearest (0-based, as :class:`planarik.Clearance` numbers links; the
+        lower of a pair).
+    other : int
+        The obstacle's number (circles first, then polygons) or the other link.
+    """
+
+    _FACTS = ("kind", "link", "other")
+    kind: str = "obstacle"
+    link: int = 0
+    other: int = 0

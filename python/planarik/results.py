@@ -8,6 +8,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .angles import to_joint_angles
+from .scene import Scene
 
 STATUS_SOLVED = 0
 """Status code: the end effector is on the target."""
@@ -18,6 +19,11 @@ STATUS_UNREACHABLE = 2
 STATUS_OUTSIDE_LIMITS = 3
 """Status code: the target is in reach but no pose within the joint limits was found; the row
 holds the least-violating pose found (only with ``limits``)."""
+STATUS_COLLISION = 4
+"""Status code: the target is in reach (and within the limits, if any) but no pose clear of the
+scene was found; the row holds the least-penetrating pose found (only with ``scene``). When
+several apply, 2 (unreachable) comes before 3 (limits), and 3 before 4: a pose outside the
+limits is status 3 whether or not it collides; 4 also replaces 1 (clamped)."""
 
 
 class SolveBatchResult(NamedTuple):
@@ -26,18 +32,41 @@ class SolveBatchResult(NamedTuple):
     link_angles: np.ndarray
     """(B, n) float64: link angles, radians; NaN rows where unreachable."""
     status: np.ndarray
-    """(B,) uint8: 0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits."""
+    """(B,) uint8: 0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits, 4 no pose
+    clear of the scene."""
 
 
-class PlanBatchResult(NamedTuple):
-    """Result of :func:`planarik.plan_batch`."""
-
+class _PlanBatchFields(NamedTuple):
     link_angles: np.ndarray
     """(B, M, n) float64: link angles along each path, radians."""
     manipulability: np.ndarray
     """(B, M) float64: manipulability with respect to the link angles."""
     status: np.ndarray
-    """(B, M) uint8: 0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits."""
+    """(B, M) uint8: 0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits, 4 no
+    pose clear of the scene."""
+
+
+class PlanBatchResult(_PlanBatchFields):
+    """Result of :func:`planarik.plan_batch`: unpacks as ``q, m, status`` (three fields).
+
+    ``transition_clear`` is not a field (so three-way unpacking keeps working): with a scene,
+    (B, M) bool, whether the straight motion in link angles into each point (from the
+    previous reachable point, or from ``q0`` for the first) is certified clear of the scene;
+    None without one.
+    """
+
+    transition_clear: np.ndarray | None
+
+    def __new__(
+        cls,
+        link_angles: np.ndarray,
+        manipulability: np.ndarray,
+        status: np.ndarray,
+        transition_clear: np.ndarray | None = None,
+    ) -> PlanBatchResult:
+        self = super().__new__(cls, link_angles, manipulability, status)
+        self.transition_clear = transition_clear
+        return self
 
 
 class Solution(NamedTuple):
@@ -67,9 +96,15 @@ class Plan:
     manipulability : (M,) float64
         Manipulability with respect to the link angles (the paper's measure).
     status : (M,) uint8
-        0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits.
+        0 solved, 1 clamped, 2 unreachable, 3 outside the joint limits, 4 no pose clear of the
+        scene.
     seeding : str
-        ``"initial"`` or ``"previous"``.
+        ``"initial"``, ``"previous"`` or ``"graph"``.
+    scene : Scene or None
+        The scene planned in, if any.
+    transition_clear : (M,) bool or None
+        With a scene: whether the straight motion in link angles into each point (from the
+        previous reachable point, or from ``q0`` for the first) is certified clear of it.
     """
 
     lengths: np.ndarray
@@ -79,6 +114,8 @@ class Plan:
     manipulability: np.ndarray
     status: np.ndarray
     seeding: str
+    scene: Scene | None = None
+    transition_clear: np.ndarray | None = None
 
     @property
     def joint_angles(self) -> np.ndarray:

@@ -124,6 +124,27 @@ pub enum Error {
         /// How far `theta` is outside them, radians.
         violation: f64,
     },
+    /// A single target in reach (within the limits, if any) whose poses found all collide:
+    /// the least-penetrating one comes nearest to obstacle or link `other`.
+    #[error(
+        "target: no pose clear of the scene found; in the least-penetrating one, link [{link}] \
+         {} {} [{other}] (signed distance {}, clearance {})",
+        if *to_link { "crosses" } else { "enters" },
+        if *to_link { "link" } else { "obstacle" },
+        readable(*distance), readable(*clearance)
+    )]
+    Collision {
+        /// The link (0-based; the lower of a pair).
+        link: usize,
+        /// Whether the nearest thing is another link (else an obstacle).
+        to_link: bool,
+        /// The obstacle's number (circles first, then polygons) or the other link.
+        other: usize,
+        /// The capsules' signed distance (negative: overlap), the radii subtracted.
+        distance: f64,
+        /// The scene's clearance, which `distance` was to reach.
+        clearance: f64,
+    },
     /// The link lengths add up to more than a double holds.
     #[error("lengths: the total reach overflows a 64-bit float")]
     ReachOverflow,
@@ -150,7 +171,7 @@ impl Error {
             Error::BadObjective { field, .. } => format!("objective.{field}"),
             Error::BadScene { field, .. } => format!("scene.{field}"),
             Error::BadLimits { .. } => "limits".to_string(),
-            Error::OutsideLimits { .. } => "target".to_string(),
+            Error::OutsideLimits { .. } | Error::Collision { .. } => "target".to_string(),
             Error::ThreadPool(_) => "threads".to_string(),
             Error::Interrupted => return None,
         })

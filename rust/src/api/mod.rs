@@ -22,9 +22,11 @@ pub use poses::{
 
 mod clearance;
 mod poses;
+mod transitions;
 use crate::parallel::Rows;
 use crate::policy::{Seeding, Unreachable};
 pub use clearance::{clearance_into, ClearanceOut};
+pub use transitions::transitions_into;
 
 /// Solves `target` `(2,)` from link angles `seed` `(n,)`: the kernel one row wide, the same
 /// operations as a row of [`solve_batch_into`], without the batch machinery.

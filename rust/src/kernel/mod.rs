@@ -42,6 +42,10 @@ pub enum Status {
     /// The target is in reach but no pose within the joint limits was found: the row holds the
     /// least-violating pose found (redundancy resolution only; the sweep never gives it).
     OutsideLimits = 3,
+    /// The target is in reach (and within the limits, if any) but no pose clear of the scene
+    /// was found: the row holds the least-penetrating pose found (redundancy resolution with a
+    /// scene only).
+    Collision = 4,
 }
 
 /// Which angles the Jacobian of [`manipulability`] differentiates by.

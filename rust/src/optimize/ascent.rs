@@ -238,7 +238,9 @@ pub(super) fn ascend(
                     problem.within(&work.trial)
                 }
             };
-            if within {
+            // A trial into collision is refused like one past a bound (scratch.points are the
+            // trial's).
+            if within && problem.gap(scratch) >= 0.0 {
                 let v = goal.evaluate(
                     &work.trial,
                     &scratch.points,

@@ -17,6 +17,7 @@
 //! a row; typical figures are in `docs/redundancy.md`.
 
 mod ascent;
+mod avoid;
 mod constraints;
 mod exact;
 mod feasibility;
@@ -31,6 +32,7 @@ use crate::chain::{Chain, Vec2};
 use crate::kernel::{single_into, Status};
 use crate::limits::{wrap, Limits};
 use crate::objective::{Goal, Objective, Scored};
+use crate::scene::{contacts::point_gap, Scene};
 use ascent::ascend;
 use feasibility::feasible;
 use problem::{joint_angles, link_angles, xy, Problem};
@@ -46,6 +48,9 @@ pub struct Redundancy<'a> {
     /// Starting poses: the seed's sweep and up to `starts - 1` more, tried only while they can
     /// still help.
     pub starts: usize,
+    /// Obstacles and self-collision, hard: a pose that keeps clear of them (within the limits)
+    /// beats one that does not; none found is [`Status::Collision`].
+    pub scene: Option<&'a Scene>,
 }
 
 impl Redundancy<'_> {
@@ -54,11 +59,12 @@ impl Redundancy<'_> {
         objective: None,
         limits: None,
         starts: 1,
+        scene: None,
     };
 
     /// Whether anything beyond the plain sweep is asked for.
     pub fn active(&self) -> bool {
-        self.objective.is_some() || self.limits.is_some()
+        self.objective.is_some() || self.limits.is_some() || self.scene.is_some()
     }
 }
 
@@ -82,6 +88,8 @@ struct Rank {
     exact: bool,
     violation: f64,
     within: bool,
+    /// The least gap to the scene (`+inf` without one): `>= 0` is clear.
+    gap: f64,
     score: f64,
 }
 
@@ -94,12 +102,20 @@ impl Rank {
         if !self.exact {
             return false;
         }
-        match (self.within, other.within) {
+        match (self.admissible(), other.admissible()) {
             (true, false) => true,
             (false, true) => false,
             (true, true) => self.score > other.score + margin,
+            // Within the limits first (the statuses' order), then the least penetration.
+            (false, false) if self.within != other.within => self.within,
+            (false, false) if self.within => self.gap > other.gap,
             (false, false) => self.violation < other.violation,
         }
+    }
+
+    /// Within the limits and clear of the scene.
+    fn admissible(&self) -> bool {
+        self.within && self.gap >= 0.0
     }
 }
 
@@ -119,13 +135,15 @@ impl Row<'_, '_> {
             exact: true, // the plain pose is the sweep's own answer, taken as it is
             violation,
             within,
+            gap: f64::INFINITY,
             score: 0.0,
         };
-        if plain && self.goal.is_none() {
+        if plain && self.goal.is_none() && self.problem.scene.is_none() {
             return rank; // nothing to measure: no forward kinematics
         }
         let scratch = &mut self.work.scratch;
         self.problem.place(theta, scratch);
+        rank.gap = self.problem.gap(scratch);
         let close = self.problem.miss(scratch).norm() <= EXACT * self.problem.chain.reach();
         rank.exact = plain || close;
         if let Some(goal) = &self.goal {
@@ -149,10 +167,44 @@ impl Row<'_, '_> {
             near,
             &mut work.current,
         );
-        if inside {
+        if inside && self.clear() {
             self.climb(stop);
+            return true;
         }
-        inside
+        false
+    }
+
+    /// The exact feasible pose in `work.current` moved out of collision, within the limits;
+    /// whether it is clear (always, without a scene).
+    fn clear(&mut self) -> bool {
+        let work = &mut *self.work;
+        let bounds = self.problem.limits.map(|limits| {
+            work.bounds.around(limits, &work.current);
+            &work.bounds
+        });
+        let problem = &self.problem;
+        let (scratch, steps, avoid) = (&mut work.scratch, &mut work.steps, &mut work.avoid);
+        if avoid::clear(problem, scratch, steps, avoid, bounds, &mut work.current) {
+            return true;
+        }
+        // Stuck against an obstacle: fold the arm over at the joints nearest the trouble.
+        let mut pivots = std::mem::take(&mut work.pivots);
+        avoid::pivots(problem, scratch, avoid, &work.current, &mut pivots);
+        let mut cleared = false;
+        for &k in &pivots {
+            work.spare.copy_from_slice(&work.current);
+            avoid::fold(problem, scratch, &mut work.spare, k);
+            if !problem.within(&work.spare) {
+                continue;
+            }
+            if avoid::clear(problem, scratch, steps, avoid, bounds, &mut work.spare) {
+                std::mem::swap(&mut work.current, &mut work.spare);
+                cleared = true;
+                break;
+            }
+        }
+        work.pivots = pivots;
+        cleared
     }
 
     /// Uphill for the objective, if any, from the feasible exact pose in `work.current`: for
@@ -213,7 +265,7 @@ impl Row<'_, '_> {
 
     /// Whether `best` can no longer be beaten by another start.
     fn settled(&self, best: &Rank) -> bool {
-        best.within
+        best.admissible()
             && self
                 .goal
                 .as_ref()
@@ -240,7 +292,8 @@ fn reach_maximiser(problem: &Problem<'_>, work: &mut Workspace) -> bool {
     work.spare.copy_from_slice(&work.current);
     let (scratch, maximisers) = (&mut work.scratch, &mut work.maximisers);
     let reached = maximisers::reach(problem, scratch, maximisers, &mut work.spare)
-        && problem.within(&work.spare);
+        && problem.within(&work.spare)
+        && problem.gap(scratch) >= 0.0;
     if reached {
         std::mem::swap(&mut work.current, &mut work.spare);
     }
@@ -284,14 +337,27 @@ pub(crate) fn resolve(
     joint_angles(seed, &mut work.seed);
     // A seed may hold any angle (1e231 rad): wrapped, it keeps its bits for the Newton steps.
     work.seed.iter_mut().for_each(|angle| *angle = wrap(*angle));
+    let target = xy(work.solved[n]);
+    // A scene no pose can keep clear of (it holds the base or the target too close) is not
+    // searched: the limits alone choose the pose, and the status says it collides.
+    let hopeless = how
+        .scene
+        .is_some_and(|scene| hopeless(chain, scene, target));
     let problem = Problem {
         chain,
         limits: how.limits,
+        scene: how.scene.filter(|_| !hopeless),
         // The point solved (the target, or the nearest workspace point when clamped).
-        target: xy(work.solved[n]),
+        target,
     };
     if how.objective.is_none() && problem.within(&work.best) {
-        return status; // limits only, already kept: one sweep
+        let clear = problem.scene.is_none_or(|_| {
+            problem.place(&work.best, &mut work.scratch);
+            problem.gap(&mut work.scratch) >= 0.0
+        });
+        if clear {
+            return if hopeless { Status::Collision } else { status }; // one sweep
+        }
     }
     let goal = how.objective.map(|objective| Scored {
         chain,
@@ -314,11 +380,22 @@ pub(crate) fn resolve(
         link_angles(&row.work.best, q);
         q.iter_mut().for_each(|angle| *angle = wrap(*angle));
     }
-    if best.within {
-        status
-    } else {
+    if !best.within {
         Status::OutsideLimits
+    } else if hopeless || best.gap < 0.0 {
+        Status::Collision
+    } else {
+        status
     }
+}
+
+/// Whether the scene holds the base or the end effector's point `target` (internal units)
+/// closer than its link's radius and the clearance: then every pose collides.
+fn hopeless(chain: &Chain, scene: &Scene, target: Vec2) -> bool {
+    let n = chain.n();
+    let end = [target.x * chain.scale(), target.y * chain.scale()];
+    point_gap(scene, [0.0, 0.0], scene.radius(0)) < 0.0
+        || point_gap(scene, end, scene.radius(n - 1)) < 0.0
 }
 
 /// Two links: the sweep's pose (in `work.best`) or its mirror image, the first that keeps the
@@ -358,8 +435,9 @@ fn starts(row: &mut Row<'_, '_>, how: &Redundancy<'_>, stop: &dyn Fn() -> bool) 
         }
         // The seed's own start may move from the seed itself (see `feasible`).
         let mut found = row.improve(start == 0, stop);
-        if !found && start == 0 && n == 3 {
-            // Three links: decide the limits exactly instead of by luck with starts.
+        if !found && start == 0 && n == 3 && !row.problem.within(&row.work.current) {
+            // Three links outside the limits: decide them exactly instead of by luck with
+            // starts.
             let limits = row.problem.limits.expect("infeasible only with limits");
             let work = &mut *row.work;
             // Near the sweep's own pose, still in work.best.
@@ -373,7 +451,10 @@ fn starts(row: &mut Row<'_, '_>, how: &Redundancy<'_>, stop: &dyn Fn() -> bool) 
             if !found {
                 break; // no pose of the target keeps the limits: the least violating stays
             }
-            row.climb(stop);
+            found = row.clear();
+            if found {
+                row.climb(stop);
+            }
         }
         row.keep_if_better(&mut best, start > 0);
         if found && row.goal.is_none() {

@@ -10,6 +10,7 @@ use crate::chain::{Chain, Vec2};
 use crate::kernel::{joint_points_of, sweep};
 use crate::lanes::{F, P};
 use crate::limits::{along_circle, wrap, Limits, LIMIT_TOLERANCE};
+use crate::scene::{distance::Pt, nearest, Scene};
 use std::f64::consts::TAU;
 
 /// How far inside a bound a clamped joint is put (radians, at most a quarter of its span), so
@@ -22,10 +23,12 @@ pub(super) fn xy(p: P<1>) -> Vec2 {
     Vec2::new(p.x.0[0], p.y.0[0])
 }
 
-/// A target's self-motion and its limits.
+/// A target's self-motion, its limits and its scene.
 pub(super) struct Problem<'a> {
     pub chain: &'a Chain,
     pub limits: Option<&'a Limits>,
+    /// The obstacles to keep clear of (user units), if any.
+    pub scene: Option<&'a Scene>,
     /// The point the end effector stays on (internal units).
     pub target: Vec2,
 }
@@ -40,6 +43,8 @@ pub(super) struct Scratch {
     q: Vec<f64>,
     /// The kernel's gradient lanes (`n`).
     pub lanes: Vec<F<1>>,
+    /// Joint points in the user's units (`n + 1`).
+    user: Vec<Pt>,
 }
 
 impl Scratch {
@@ -49,6 +54,7 @@ impl Scratch {
             old: vec![P::zero(); n + 1],
             q: vec![0.0; n],
             lanes: vec![F([0.0]); n],
+            user: vec![[0.0; 2]; n + 1],
         }
     }
 }
@@ -89,6 +95,28 @@ impl Problem<'_> {
             let new = if k == 0 { q[0] } else { q[k] - q[k - 1] };
             theta[k] += wrap(new - theta[k]);
         }
+    }
+
+    /// The joint points of `scratch.points` in the user's units, the scene's, into `out`
+    /// (exact: the chain's scale is a power of 2).
+    pub fn user_points(&self, scratch: &Scratch, out: &mut [Pt]) {
+        let scale = self.chain.scale();
+        for (slot, p) in out.iter_mut().zip(&scratch.points) {
+            *slot = [p.x.0[0] * scale, p.y.0[0] * scale];
+        }
+    }
+
+    /// The least gap to the scene (signed distance less the radii and the clearance; `>= 0`
+    /// is clear) of the pose in `scratch.points`: `+inf` without a scene.
+    pub fn gap(&self, scratch: &mut Scratch) -> f64 {
+        let Some(scene) = self.scene else {
+            return f64::INFINITY;
+        };
+        let mut user = std::mem::take(&mut scratch.user);
+        self.user_points(scratch, &mut user);
+        let gap = nearest(scene, &user).distance - scene.clearance;
+        scratch.user = user;
+        gap
     }
 
     /// Whether every joint of `theta` is within its limits to [`LIMIT_TOLERANCE`].

@@ -2,6 +2,7 @@
 //! each: the engine makes one per block, so no row allocates.
 
 use super::ascent::Ascent;
+use super::avoid::Avoid;
 use super::feasibility::Steps;
 use super::maximisers::Maximisers;
 use super::problem::{Bounds, Scratch};
@@ -17,6 +18,9 @@ pub(crate) struct Workspace {
     pub(super) scratch: Scratch,
     pub(super) steps: Steps,
     pub(super) ascent: Ascent,
+    pub(super) avoid: Avoid,
+    /// The joints [`super::avoid::fold`] tries.
+    pub(super) pivots: Vec<usize>,
     pub(super) bounds: Bounds,
     /// No joint held (for the feasibility step).
     pub(super) none_held: Vec<bool>,
@@ -45,6 +49,8 @@ impl Workspace {
             scratch: Scratch::new(n),
             steps: Steps::new(n),
             ascent: Ascent::new(n),
+            avoid: Avoid::new(n),
+            pivots: Vec::new(),
             bounds: Bounds::new(n),
             none_held: vec![false; n],
             gradient: vec![0.0; n],

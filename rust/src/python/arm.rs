@@ -7,23 +7,47 @@ use super::convert::{
     Out,
 };
 use super::objective::PyObjective;
+use super::scene::PyScene;
 use crate::api::{self, PlanOut, Redundancy};
 use crate::kernel::{Status, Wrt};
 use crate::layout::{check_lengths_shape, shape_error};
 use crate::limits::Limits;
 use crate::objective::Objective;
 use crate::policy::{self, Seeding, Unreachable};
+use crate::scene::{nearest, NearestKind, Scene};
 use crate::{Chain, Error};
 use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 /// The options every solving method takes: how to treat an unreachable target, the objective,
-/// the starts, and the threads.
+/// the starts, the scene, and the threads.
 struct Options<'o> {
     policy: Unreachable,
     objective: Option<&'o Objective>,
     starts: usize,
+    scene: Option<&'o Scene>,
     threads: Option<usize>,
+}
+
+/// An optional frozen value argument: None or a `T` (`allowed` names it in the refusal).
+fn frozen_of<'o, T: pyo3::PyClass>(
+    value: Option<&'o Bound<'_, PyAny>>,
+    arg: &'static str,
+    allowed: &'static str,
+) -> PyResult<Option<PyRef<'o, T>>> {
+    let Some(value) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let cast = value.cast::<T>().map_err(|_| Error::BadOption {
+        arg,
+        allowed,
+        got: value
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default(),
+    })?;
+    Ok(Some(cast.borrow()))
 }
 
 /// The objective argument: None or a `planarik.Objective` (checked against the arm's links).
@@ -31,20 +55,23 @@ fn objective_of<'o>(
     value: Option<&'o Bound<'_, PyAny>>,
     n: usize,
 ) -> PyResult<Option<PyRef<'o, PyObjective>>> {
-    let Some(value) = value.filter(|v| !v.is_none()) else {
-        return Ok(None);
-    };
-    let objective = value.cast::<PyObjective>().map_err(|_| Error::BadOption {
-        arg: "objective",
-        allowed: "a planarik.Objective or None",
-        got: value
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default(),
-    })?;
-    objective.get().0.check_links(n)?;
-    Ok(Some(objective.borrow()))
+    let objective = frozen_of::<PyObjective>(value, "objective", "a planarik.Objective or None")?;
+    if let Some(objective) = &objective {
+        objective.0.check_links(n)?;
+    }
+    Ok(objective)
+}
+
+/// The scene argument: None or a `planarik.Scene` (its link radii checked against the arm's).
+fn scene_of<'o>(
+    value: Option<&'o Bound<'_, PyAny>>,
+    n: usize,
+) -> PyResult<Option<PyRef<'o, PyScene>>> {
+    let scene = frozen_of::<PyScene>(value, "scene", "a planarik.Scene or None")?;
+    if let Some(scene) = &scene {
+        scene.0.check_links(n)?;
+    }
+    Ok(scene)
 }
 
 /// A planar arm: its link lengths (at least two, each finite and `> 0`) and joint limits,
@@ -63,6 +90,7 @@ impl Arm {
             objective: options.objective,
             limits: self.limits.as_ref(),
             starts: options.starts,
+            scene: options.scene,
         }
     }
 }
@@ -72,12 +100,14 @@ fn read_options<'o>(
     unreachable: &Bound<'_, PyAny>,
     objective: Option<&'o PyRef<'o, PyObjective>>,
     starts: &Bound<'_, PyAny>,
+    scene: Option<&'o PyRef<'o, PyScene>>,
     threads_arg: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Options<'o>> {
     Ok(Options {
         policy: text(unreachable, Unreachable::parse)?,
         objective: objective.map(|o| &o.0),
         starts: count(starts, policy::starts)?,
+        scene: scene.map(|s| &s.0),
         threads: threads(threads_arg)?,
     })
 }
@@ -137,8 +167,10 @@ impl Arm {
         self.chain.workspace()
     }
 
-    /// One target from one seed; status 3 raises `JointLimitError` naming the worst joint.
-    #[pyo3(signature = (seed, target, *, unreachable, objective = None, starts))]
+    /// One target from one seed; status 3 raises `JointLimitError` naming the worst joint,
+    /// status 4 `CollisionError` naming what the least-penetrating pose comes nearest.
+    #[pyo3(signature = (seed, target, *, unreachable, objective = None, starts, scene = None))]
+    #[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
     fn solve<'py>(
         &self,
         py: Python<'py>,
@@ -147,9 +179,17 @@ impl Arm {
         unreachable: &Bound<'py, PyAny>,
         objective: Option<&Bound<'py, PyAny>>,
         starts: &Bound<'py, PyAny>,
+        scene: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, u8)> {
         let objective = objective_of(objective, self.chain.n())?;
-        let options = read_options(unreachable, objective.as_ref(), starts, None)?;
+        let scene = scene_of(scene, self.chain.n())?;
+        let options = read_options(
+            unreachable,
+            objective.as_ref(),
+            starts,
+            scene.as_ref(),
+            None,
+        )?;
         let how = self.redundancy(&options);
         let (seed, target) = (borrow("seed", &seed)?, borrow("target", &target)?);
         // Microseconds of work unless optimised: the GIL is kept (releasing it would cost
@@ -163,6 +203,9 @@ impl Arm {
                 return Err(limits.outside(&single.link_angles).into());
             }
         }
+        if let (Status::Collision, Some(scene)) = (single.status, options.scene) {
+            return Err(collision(scene, &single.joint_points).into());
+        }
         let n = self.chain.n();
         Ok((
             to_numpy(py, &[n], single.link_angles)?,
@@ -171,7 +214,9 @@ impl Arm {
         ))
     }
 
-    #[pyo3(signature = (seeds, targets, *, unreachable, threads = None, objective = None, starts))]
+    #[pyo3(signature = (
+        seeds, targets, *, unreachable, threads = None, objective = None, starts, scene = None
+    ))]
     #[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
     fn solve_batch<'py>(
         &self,
@@ -182,9 +227,17 @@ impl Arm {
         threads: Option<&Bound<'py, PyAny>>,
         objective: Option<&Bound<'py, PyAny>>,
         starts: &Bound<'py, PyAny>,
+        scene: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Out<'py, f64>, Out<'py, u8>)> {
         let objective = objective_of(objective, self.chain.n())?;
-        let options = read_options(unreachable, objective.as_ref(), starts, threads)?;
+        let scene = scene_of(scene, self.chain.n())?;
+        let options = read_options(
+            unreachable,
+            objective.as_ref(),
+            starts,
+            scene.as_ref(),
+            threads,
+        )?;
         let how = self.redundancy(&options);
         let (seeds, targets) = (borrow("seeds", &seeds)?, borrow("targets", &targets)?);
         let chain = &self.chain;
@@ -205,7 +258,7 @@ impl Arm {
     }
 
     #[pyo3(signature = (
-        q0, paths, *, seeding, unreachable, threads = None, objective = None, starts
+        q0, paths, *, seeding, unreachable, threads = None, objective = None, starts, scene = None
     ))]
     #[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
     fn plan_batch<'py>(
@@ -218,6 +271,7 @@ impl Arm {
         threads: Option<&Bound<'py, PyAny>>,
         objective: Option<&Bound<'py, PyAny>>,
         starts: &Bound<'py, PyAny>,
+        scene: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
         let (q0, paths) = (borrow("q0", &q0)?, borrow("paths", &paths)?);
         let (b, m) = api::plan_shape(&self.chain, q0, paths)?;
@@ -231,11 +285,14 @@ impl Arm {
             threads,
             objective,
             starts,
+            scene,
         )
     }
 
     /// One path `(M, 2)` from one `q0` `(n,)`: results `(M, n)`, `(M,)`, `(M,)`.
-    #[pyo3(signature = (q0, path, *, seeding, unreachable, objective = None, starts))]
+    #[pyo3(signature = (
+        q0, path, *, seeding, unreachable, objective = None, starts, scene = None
+    ))]
     #[allow(clippy::too_many_arguments)] // the Python signature, keyword options included
     fn plan<'py>(
         &self,
@@ -246,6 +303,7 @@ impl Arm {
         unreachable: &Bound<'py, PyAny>,
         objective: Option<&Bound<'py, PyAny>>,
         starts: &Bound<'py, PyAny>,
+        scene: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
         let (q0, path) = (borrow("q0", &q0)?, borrow("path", &path)?);
         let m = api::path_shape(&self.chain, q0, path)?;
@@ -259,6 +317,7 @@ impl Arm {
             None,
             objective,
             starts,
+            scene,
         )
     }
 
@@ -347,10 +406,18 @@ impl Arm {
         threads: Option<&Bound<'py, PyAny>>,
         objective: Option<&Bound<'py, PyAny>>,
         starts: &Bound<'py, PyAny>,
+        scene: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
         let seeding = text(seeding, Seeding::parse)?;
         let objective = objective_of(objective, self.chain.n())?;
-        let options = read_options(unreachable, objective.as_ref(), starts, threads)?;
+        let scene = scene_of(scene, self.chain.n())?;
+        let options = read_options(
+            unreachable,
+            objective.as_ref(),
+            starts,
+            scene.as_ref(),
+            threads,
+        )?;
         let how = self.redundancy(&options);
         let chain = &self.chain;
         let q = zeros::<f64>(py, &[lead, &[chain.n()]].concat())?;
@@ -373,5 +440,19 @@ impl Arm {
             })?;
         }
         Ok((q, manipulability, status))
+    }
+}
+
+/// What the least-penetrating pose with joint points `flat` (`(n + 1) x 2`, user units) comes
+/// nearest, as the error a single solve raises.
+fn collision(scene: &Scene, flat: &[f64]) -> Error {
+    let points: Vec<[f64; 2]> = flat.chunks_exact(2).map(|p| [p[0], p[1]]).collect();
+    let found = nearest(scene, &points);
+    Error::Collision {
+        link: found.link,
+        to_link: found.kind == Some(NearestKind::Link),
+        other: found.other,
+        distance: found.distance,
+        clearance: scene.clearance,
     }
 }

@@ -194,11 +194,11 @@ pub(crate) fn slice_mut<'a, T: numpy::Element>(
 }
 
 /// A new numpy array of `shape` owning `data` (no copy).
-pub(crate) fn to_numpy<'py>(
+pub(crate) fn to_numpy<'py, T: numpy::Element>(
     py: Python<'py>,
     shape: &[usize],
-    data: Vec<f64>,
-) -> PyResult<Out<'py, f64>> {
+    data: Vec<T>,
+) -> PyResult<Out<'py, T>> {
     let array = ArrayD::from_shape_vec(IxDyn(shape), data).map_err(|e| internal(&e))?;
     Ok(array.into_pyarray(py))
 }

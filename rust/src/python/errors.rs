@@ -12,6 +12,7 @@ pyo3::import_exception!(planarik.errors, InvalidInputError);
 pyo3::import_exception!(planarik.errors, ShapeError);
 pyo3::import_exception!(planarik.errors, UnreachableTargetError);
 pyo3::import_exception!(planarik.errors, JointLimitError);
+pyo3::import_exception!(planarik.errors, CollisionError);
 
 /// The core error behind a Python exception (its `_detail`).
 #[pyclass(frozen, module = "planarik._core")]
@@ -66,6 +67,16 @@ impl From<Error> for PyErr {
                 inner,
                 outer,
             )),
+            Error::Collision {
+                link,
+                to_link,
+                other,
+                distance,
+                ..
+            } => {
+                let kind = if to_link { "link" } else { "obstacle" };
+                CollisionError::new_err((message, arg, index, distance, detail, kind, link, other))
+            }
             Error::OutsideLimits {
                 joint,
                 theta,

@@ -52,7 +52,7 @@ mod _core {
     #[pymodule_export]
     use super::objective::PyObjective;
     #[pymodule_export]
-    use super::scene::{clearance, PyScene};
+    use super::scene::{clearance, transitions, PyScene};
     #[pymodule_export]
     use super::{set_simd_path, simd_path, simd_paths};
 

@@ -4,7 +4,7 @@
 
 use super::arm::Arm;
 use super::convert::{
-    borrow, detached, entries, equality, slice_mut, threads, writer, zeros, F64Array, Out,
+    borrow, detached, entries, equality, slice_mut, threads, to_numpy, writer, zeros, F64Array, Out,
 };
 use crate::api::{self, ClearanceOut};
 use crate::layout::format_shape;
@@ -208,4 +208,28 @@ pub(crate) fn clearance<'py>(
         })?;
     }
     Ok((distance, kind, link, other))
+}
+
+/// Whether the motion into each point of plans `q` `(M, n)` or `(B, M, n)` from `q0` is
+/// certified clear of `scene`: `(M,)` or `(B, M)` bool.
+#[pyfunction]
+#[pyo3(signature = (arm, q0, q, scene, *, threads = None))]
+pub(crate) fn transitions<'py>(
+    py: Python<'py>,
+    arm: &Arm,
+    q0: F64Array<'py>,
+    q: F64Array<'py>,
+    scene: &PyScene,
+    threads: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Out<'py, bool>> {
+    let threads = self::threads(threads)?;
+    let (q0, q) = (borrow("q0", &q0)?, borrow("q", &q)?);
+    let chain = &arm.chain;
+    let lead = &q.shape[..q.shape.len().saturating_sub(1)];
+    let mut clear = vec![0u8; lead.iter().product()];
+    let scene = &scene.0;
+    detached(py, threads, true, |run| {
+        api::transitions_into(chain, q0, q, scene, run, &mut clear)
+    })?;
+    to_numpy(py, lead, clear.into_iter().map(|c| c == 1).collect())
 }

@@ -11,7 +11,7 @@
 //! differences of two quadratics: O(m^2) candidates, each measured directly in O(m). Only a
 //! segment that meets the polygon asks this (the optimiser keeps links outside).
 
-use super::distance::{contains, edges, point_segment, Pt};
+use super::distance::{contains, edges, nearest_on, point_segment, Pt};
 
 /// A piece of `d_j^2(t) = c[0] t^2 + c[1] t + c[2]` for `t` in `[lo, hi]`.
 #[derive(Clone, Copy)]
@@ -100,6 +100,18 @@ fn roots(c: [f64; 3]) -> Vec<f64> {
 /// The largest distance to the boundary of `ring` from a point of segment `ab` inside it;
 /// 0 when the segment only touches it.
 pub(crate) fn deepest(a: Pt, b: Pt, ring: &[Pt]) -> f64 {
+    deepest_with(a, b, ring).0
+}
+
+/// The deepest point of segment `ab` inside `ring` and the point of the boundary nearest it
+/// (both `a` when no point of the segment is inside).
+pub(crate) fn deepest_point(a: Pt, b: Pt, ring: &[Pt]) -> (Pt, Pt) {
+    let (_, at, boundary) = deepest_with(a, b, ring);
+    (at, boundary)
+}
+
+/// The depth, the deepest point and its nearest boundary point.
+fn deepest_with(a: Pt, b: Pt, ring: &[Pt]) -> (f64, Pt, Pt) {
     let d = minus(b, a);
     let all: Vec<Vec<Piece>> = edges(ring).map(|(u, v)| pieces(a, d, u, v)).collect();
     let mut candidates = vec![0.0, 1.0];
@@ -120,14 +132,20 @@ pub(crate) fn deepest(a: Pt, b: Pt, ring: &[Pt]) -> f64 {
             }
         }
     }
-    let mut deepest = 0.0f64;
+    let mut deepest = (0.0f64, a, a);
     for t in candidates {
         let p = [a[0] + t * d[0], a[1] + t * d[1]];
         if contains(ring, p) {
-            let to_boundary = edges(ring)
-                .map(|(u, v)| point_segment(p, u, v))
-                .fold(f64::INFINITY, f64::min);
-            deepest = deepest.max(to_boundary);
+            let (mut to_boundary, mut foot) = (f64::INFINITY, p);
+            for (u, v) in edges(ring) {
+                let distance = point_segment(p, u, v);
+                if distance < to_boundary {
+                    (to_boundary, foot) = (distance, nearest_on(p, u, v));
+                }
+            }
+            if to_boundary > deepest.0 {
+                deepest = (to_boundary, p, foot);
+            }
         }
     }
     deepest

@@ -67,7 +67,32 @@ pub(crate) fn point_segment(p: Pt, a: Pt, b: Pt) -> f64 {
     } else {
         0.0
     };
-    (px - t * dx).hypot(py - t * dy)
+    length(px - t * dx, py - t * dy)
+}
+
+/// `sqrt(x^2 + y^2)`: the plain formula where its squares neither overflow nor lose bits to
+/// underflow (every distance of a scene of ordinary size), else `hypot`. glibc's `hypot` is
+/// correctly rounded and several times slower: it was a fifth of the optimiser's time.
+#[inline]
+pub(crate) fn length(x: f64, y: f64) -> f64 {
+    let squares = x * x + y * y;
+    if squares.is_finite() && squares >= f64::MIN_POSITIVE * 4.0 * f64::EPSILON.recip() {
+        squares.sqrt()
+    } else {
+        x.hypot(y)
+    }
+}
+
+/// The point of segment `ab` nearest `p`.
+pub(crate) fn nearest_on(p: Pt, a: Pt, b: Pt) -> Pt {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let length2 = d[0] * d[0] + d[1] * d[1];
+    let t = if length2 > 0.0 {
+        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / length2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    [a[0] + t * d[0], a[1] + t * d[1]]
 }
 
 /// The signed distance between segments `ab` and `cd`: negative when they cross (see the

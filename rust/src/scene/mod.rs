@@ -3,8 +3,10 @@
 //! Made and checked once ([`Scene::new`]); [`nearest`] measures a pose against it.
 
 mod clearance;
+pub(crate) mod contacts;
 mod depth;
 pub(crate) mod distance;
+pub(crate) mod transition;
 
 use crate::error::{Error, Result};
 pub use clearance::{nearest, Nearest, NearestKind};

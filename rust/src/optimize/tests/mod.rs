@@ -27,6 +27,7 @@ fn problem<'a>(chain: &'a Chain, limits: Option<&'a Limits>, target: Vec2) -> Pr
     Problem {
         chain,
         limits,
+        scene: None,
         target,
     }
 }
@@ -312,6 +313,7 @@ fn a_row_stops_when_asked() {
         objective: Some(&objective),
         limits: None,
         starts: 1000,
+        scene: None,
     };
     let asked = std::cell::Cell::new(0);
     let stop = || {
@@ -353,6 +355,7 @@ fn a_seed_angle_of_1e231_rad_is_wrapped_exactly() {
         objective: None,
         limits: Some(&limits),
         starts: 1,
+        scene: None,
     };
     let seed = [-3.0265752975167667e231, 0.0, 0.0, 0.0];
     let mut work = Workspace::new(4);

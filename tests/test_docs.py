@@ -12,9 +12,9 @@ Its code is compiled under the page's name with its lines in place, so a traceba
 page and the line in it. Blocks run in the page's order; a block selected on its own (``-k``)
 first runs the page's earlier blocks.
 
-A block that needs an optional extra (dask, zarr, matplotlib, yourdfpy, toppra) is skipped,
-with the module and the block named, only when that module is not installed. matplotlib draws
-with the Agg backend, into the page's directory. A subprocess a block starts imports the same
+A block that needs an optional extra (dask, zarr, matplotlib, yourdfpy, toppra, shapely) is
+skipped, with the module and the block named, only when that module is not installed. matplotlib
+draws with the Agg backend, into the page's directory. A subprocess a block starts imports the same
 planarik as the test.
 """
 
@@ -45,6 +45,7 @@ NEEDS = (
     (re.compile(r"\bmatplotlib\b|\bplanarik\.plot\b|\bfrom planarik import plot\b"), "matplotlib"),
     (re.compile(r"\bfrom_urdf\b"), "yourdfpy"),
     (re.compile(r"\bretime\b"), "toppra"),
+    (re.compile(r"\bshapely\b|\bscene_io\b|\bfrom_shapely\b|\bfrom_geojson\b"), "shapely"),
 )
 
 

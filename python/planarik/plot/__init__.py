@@ -6,8 +6,9 @@ figures) or into a new figure sized for 100 dpi, and returns the Figure. Spatial
 aspect, so a link of length 1 looks the same in every direction.
 
 One job a module: :mod:`.poses` (the arm in space), :mod:`.measures` (manipulability),
-:mod:`.joint_angles`, :mod:`.comparison`, :mod:`.animation`, :mod:`.saving`; what they share is in
-``_draw``. The angle wrap, the joint-limit test and the Jacobian are the core's.
+:mod:`.joint_angles`, :mod:`.comparison`, :mod:`.animation`, :mod:`.saving`, :mod:`.scene`
+(obstacles, capsules and collision marks, for the ``scene=`` of every plot of poses); what they
+share is in ``_draw``. The angle wrap, the joint-limit test and the Jacobian are the core's.
 """
 
 from __future__ import annotations

@@ -10,9 +10,18 @@ from .._files import write_atomically
 from ..errors import InvalidInputError, PlanarikError
 from ..results import STATUS_OUTSIDE_LIMITS, STATUS_UNREACHABLE
 from ._draw import ARM_COLOR, SQUARE, draw_base, draw_path, finish_spatial, positive_float, pyplot
+from .scene import (
+    MARK_STYLE,
+    chosen_scene,
+    collision_label,
+    collisions,
+    draw_capsules,
+    draw_scene,
+    mark_collisions,
+)
 
 
-def animate(plan, filename, fps=10, *, dpi=100):
+def animate(plan, filename, fps=10, *, dpi=100, scene=None):
     """Write a GIF or MP4 of the arm moving along a plan, one frame per path point.
 
     Parameters
@@ -23,6 +32,9 @@ def animate(plan, filename, fps=10, *, dpi=100):
         appears only once complete.
     fps : float, default 10
     dpi : int, default 100
+    scene : planarik.Scene, optional
+        Drawn behind the arm, each frame's pose marked in red if it collides (as
+        :func:`plot_pose`); by default the plan's own (``plan.scene``).
 
     Returns
     -------
@@ -39,7 +51,7 @@ def animate(plan, filename, fps=10, *, dpi=100):
     out = Path(filename)
     rate = positive_float("fps", fps)
     writer = _writer(animation, out.suffix.lower(), rate)
-    fig, update = _frames(plan)
+    fig, update = _frames(plan, chosen_scene(scene, plan))
     frames = np.asarray(plan.status).size
     anim = animation.FuncAnimation(fig, update, frames=frames, repeat=False, blit=False)
     try:
@@ -49,32 +61,47 @@ def animate(plan, filename, fps=10, *, dpi=100):
     return out
 
 
-def _frames(plan):
+def _frames(plan, scene):
     """A figure with fixed limits and the frame-update function for ``animate``."""
+    status = np.asarray(plan.status)
+    posed = np.flatnonzero(status != STATUS_UNREACHABLE)  # the frames with a pose
+    found = collisions(plan.lengths, plan.link_angles[posed], scene)
+    hits = {int(posed[hit.row]): hit._replace(row=0) for hit in found}  # by frame
     fig, ax = pyplot().subplots(figsize=SQUARE, dpi=100, layout="constrained")
     reach = 1.05 * float(np.sum(plan.lengths))
     ax.set_xlim(-reach, reach)
     ax.set_ylim(-reach, reach)
-    status = np.asarray(plan.status)
+    obstacles = draw_scene(ax, scene)
     draw_path(ax, plan.path, status)
     draw_base(ax)
     (arm_line,) = ax.plot([], [], "o-", color=ARM_COLOR, lw=2, ms=4, label="arm")
     (trace,) = ax.plot([], [], "-", color="C2", lw=2, label="end effector so far")
+    if found:  # the legend is drawn once: its entry for the marks the frames add and remove
+        ax.plot([], [], **MARK_STYLE, label=collision_label(found))
     finish_spatial(ax, adjustable="box")  # keep the fixed limits: every frame the same view
     m = status.size
     ee = np.asarray(plan.joint_points)[:, -1, :]
+    drawn = []  # this frame's capsules and collision marks, removed for the next
 
     def update(i):
+        for artist in drawn:
+            artist.remove()
+        drawn.clear()
         if status[i] == STATUS_UNREACHABLE:
             arm_line.set_data([], [])
             note = " (unreachable)"
         else:
             arm_line.set_data(plan.joint_points[i][:, 0], plan.joint_points[i][:, 1])
             note = " (outside the limits)" if status[i] == STATUS_OUTSIDE_LIMITS else ""
+            drawn.extend(draw_capsules(ax, plan.joint_points[i], scene, color=ARM_COLOR))
+        if i in hits:
+            points = plan.joint_points[i : i + 1]
+            drawn.extend(mark_collisions(ax, points, [hits[i]], obstacles, label=False))
+            note += " (collides)"
         trace.set_data(ee[: i + 1, 0], ee[: i + 1, 1])
         # A distinct title per frame also keeps Pillow from merging identical frames.
         ax.set_title(f"seeding {plan.seeding!r}: point {i} of {m - 1}{note}")
-        return arm_line, trace
+        return arm_line, trace, *drawn
 
     return fig, update
 

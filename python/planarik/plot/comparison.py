@@ -9,9 +9,10 @@ from ._draw import figure_and_axes, pyplot
 from .joint_angles import plot_joint_angles
 from .measures import plot_manipulability
 from .poses import plot_plan
+from .scene import chosen_scene
 
 
-def plot_comparison(comparison, fig=None, every=None, *, joint_angles=None):
+def plot_comparison(comparison, fig=None, every=None, *, joint_angles=None, scene=None):
     """One panel per seeding's plan above the manipulability of all of them (Figs. 14-16).
 
     Parameters
@@ -25,11 +26,15 @@ def plot_comparison(comparison, fig=None, every=None, *, joint_angles=None):
     joint_angles : bool, optional
         Add a row of joint angles along the path (:func:`plot_joint_angles`), with the joint
         limits shaded. By default, when the comparison has limits.
+    scene : planarik.Scene, optional
+        Drawn in every plan's panel, the colliding poses marked (:func:`plot_plan`); by default
+        each plan's own (``plan.scene``).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
+    scene = chosen_scene(scene)  # refused before a figure is made
     names = list(comparison.plans)
     limits = getattr(comparison, "limits", None)
     if joint_angles is None:
@@ -45,7 +50,7 @@ def plot_comparison(comparison, fig=None, every=None, *, joint_angles=None):
         every = max(1, math.ceil((len(comparison.path) - 1) / 12))
     for name in names:
         plan = comparison.plans[name]
-        plot_plan(plan, ax=axes[name], every=every)
+        plot_plan(plan, ax=axes[name], every=every, scene=scene)
         if name != plan.seeding:  # an optimised seeding: its plan only knows its base seeding
             axes[name].set_title(f"plan, seeding {name!r} ({len(plan.path)} points)")
     plot_manipulability(comparison.plans, ax=axes["manipulability"])

@@ -15,7 +15,6 @@ from ._draw import (
     SQUARE,
     STATUS3_LABEL,
     WIDE,
-    draw_arm,
     draw_base,
     draw_path,
     figure_and_axes,
@@ -24,6 +23,7 @@ from ._draw import (
     positive_float,
     status3_style,
 )
+from .scene import chosen_scene, collisions, draw_links, draw_scene, mark_collisions
 
 
 def plot_manipulability(plans, ax=None, *, wrt="link", show_max=True):
@@ -73,7 +73,7 @@ def plot_manipulability(plans, ax=None, *, wrt="link", show_max=True):
     return fig
 
 
-def plot_ellipses(plan, indices, ax=None, scale=None, *, wrt="link"):
+def plot_ellipses(plan, indices, ax=None, scale=None, *, wrt="link", scene=None):
     """Manipulability ellipses at chosen path points, with the arm in those poses.
 
     The ellipse at a point is ``{J u : |u| <= 1}`` for the 2 x n Jacobian ``J``: its semi-axes are
@@ -90,6 +90,9 @@ def plot_ellipses(plan, indices, ax=None, scale=None, *, wrt="link"):
         Length units per unit of ellipse axis; by default the largest semi-axis is drawn at 15% of
         the arm's reach.
     wrt : {"link", "joint"}, default "link"
+    scene : planarik.Scene, optional
+        Drawn with the poses, the colliding ones marked (as :func:`plot_pose`); by default the
+        plan's own (``plan.scene``).
 
     Returns
     -------
@@ -97,7 +100,9 @@ def plot_ellipses(plan, indices, ax=None, scale=None, *, wrt="link"):
     """
     from matplotlib.patches import Ellipse
 
+    scene = chosen_scene(scene, plan)
     rows = _check_indices(plan, indices)
+    found = collisions(plan.lengths, plan.link_angles[rows], scene)
     axes = _ellipse_axes(plan.lengths, plan.link_angles[rows], wrt)
     reach = float(np.sum(plan.lengths))
     if scale is None:
@@ -105,9 +110,11 @@ def plot_ellipses(plan, indices, ax=None, scale=None, *, wrt="link"):
         scale = 0.15 * reach / biggest if biggest > 0 else 1.0
     scale = positive_float("scale", scale)
     fig, ax = figure_and_axes(ax, SQUARE)
+    obstacles = draw_scene(ax, scene)
     draw_path(ax, plan.path, np.asarray(plan.status))
     for j, (i, (major, minor, angle)) in enumerate(zip(rows, axes)):
-        draw_arm(ax, plan.joint_points[i], color="0.55", label="arm" if j == 0 else None)
+        label = "arm" if j == 0 else None
+        draw_links(ax, plan.joint_points[i], scene, color="0.55", label=label)
         ellipse = Ellipse(
             xy=plan.joint_points[i][-1],
             width=2 * major * scale,
@@ -119,6 +126,7 @@ def plot_ellipses(plan, indices, ax=None, scale=None, *, wrt="link"):
             label=f"manipulability ellipse (×{scale:.3g})" if j == 0 else None,
         )
         ax.add_patch(ellipse)
+    mark_collisions(ax, plan.joint_points[rows], found, obstacles)
     draw_base(ax)
     ax.set_title(f"manipulability ellipses, seeding {plan.seeding!r}")
     finish_spatial(ax)

@@ -14,15 +14,15 @@ from ._draw import (
     BAD_COLOR,
     PATH_COLOR,
     SQUARE,
-    draw_arm,
     draw_base,
     draw_path,
     figure_and_axes,
     finish_spatial,
 )
+from .scene import chosen_scene, collisions, draw_links, draw_scene, mark_collisions
 
 
-def plot_pose(arm_or_lengths, q, ax=None, *, target=None, label="arm", color=ARM_COLOR):
+def plot_pose(arm_or_lengths, q, ax=None, *, target=None, label="arm", color=ARM_COLOR, scene=None):
     """Draw one configuration: links, joints, base and end effector.
 
     Parameters
@@ -35,17 +35,24 @@ def plot_pose(arm_or_lengths, q, ax=None, *, target=None, label="arm", color=ARM
         A point to mark, e.g. the IK target.
     label : str, default "arm"
     color : matplotlib colour, default "C0"
+    scene : planarik.Scene, optional
+        Drawn with the arm (:mod:`planarik.plot.scene`): obstacles, the links as capsules of
+        its link radius, and the pose marked in red if it collides.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
+    scene = chosen_scene(scene)
     fig, ax = figure_and_axes(ax, SQUARE)
     lengths = np.asarray(getattr(arm_or_lengths, "lengths", arm_or_lengths), dtype=np.float64)
     pts = PlanarArm(lengths).forward_kinematics(q)
     if pts.ndim != 2:
         raise ShapeError(f"q must have shape (n,) for one pose, got {np.shape(q)}")
-    draw_arm(ax, pts, color=color, label=label)
+    found = collisions(lengths, np.asarray(q, dtype=np.float64)[np.newaxis], scene)
+    obstacles = draw_scene(ax, scene)
+    draw_links(ax, pts, scene, color=color, label=label)
+    mark_collisions(ax, pts[np.newaxis], found, obstacles)
     ax.plot(*pts[-1], "*", color=color, markersize=12, label="end effector")
     if target is not None:
         t = np.asarray(target, dtype=np.float64)
@@ -55,7 +62,7 @@ def plot_pose(arm_or_lengths, q, ax=None, *, target=None, label="arm", color=ARM
     return fig
 
 
-def plot_plan(plan, ax=None, every=1):
+def plot_plan(plan, ax=None, every=1, *, scene=None):
     """Draw the arm along a plan, fading from the first pose (faint) to the last (solid).
 
     Parameters
@@ -64,12 +71,16 @@ def plot_plan(plan, ax=None, every=1):
     ax : matplotlib Axes, optional
     every : int, default 1
         Draw every ``every``-th pose; the last pose is always drawn.
+    scene : planarik.Scene, optional
+        Drawn with the poses, the colliding ones marked (as :func:`plot_pose`); by default the
+        plan's own (``plan.scene``), none for a plan planned without one.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     step = positive_int("every", every)
+    scene = chosen_scene(scene, plan)
     fig, ax = figure_and_axes(ax, SQUARE)
     status = np.asarray(plan.status)
     m = status.size
@@ -77,10 +88,14 @@ def plot_plan(plan, ax=None, every=1):
     with_pose = np.flatnonzero(status != STATUS_UNREACHABLE)
     if with_pose.size and (not idx or idx[-1] != with_pose[-1]):
         idx.append(int(with_pose[-1]))
+    found = collisions(plan.lengths, plan.link_angles[idx], scene)
+    obstacles = draw_scene(ax, scene)
     for j, (i, alpha) in enumerate(zip(idx, np.linspace(0.15, 1.0, len(idx)))):
         first, final = j == 0, j == len(idx) - 1
         label = "last pose" if final else ("first pose" if first else None)
-        draw_arm(ax, plan.joint_points[i], color=ARM_COLOR, alpha=float(alpha), label=label)
+        points = plan.joint_points[i]
+        draw_links(ax, points, scene, color=ARM_COLOR, alpha=float(alpha), label=label)
+    mark_collisions(ax, plan.joint_points[idx], found, obstacles)
     draw_path(ax, plan.path, status)
     draw_base(ax)
     ax.set_title(f"plan, seeding {plan.seeding!r} ({m} points)")
@@ -135,7 +150,7 @@ def plot_workspace(arm, path=None, ax=None):
     return fig
 
 
-def plot_drift(comparison, seeding="previous", ax=None):
+def plot_drift(comparison, seeding="previous", ax=None, *, scene=None):
     """The arm at the start of a closed path and after each loop, for one seeding.
 
     With ``"initial"`` every pose is the same; with ``"previous"`` they drift apart.
@@ -146,6 +161,10 @@ def plot_drift(comparison, seeding="previous", ax=None):
         Of a closed path (``comparison.closed``).
     seeding : str, default "previous"
     ax : matplotlib Axes, optional
+    scene : planarik.Scene, optional
+        Drawn with the poses, the colliding ones marked (as :func:`plot_pose`); by default the
+        loop plan's own (``plan.scene``). ``Scene()`` (no obstacles) marks poses whose links
+        cross.
 
     Returns
     -------
@@ -156,13 +175,19 @@ def plot_drift(comparison, seeding="previous", ax=None):
             f"seeding {seeding!r} has no loop plan: the path must be closed and compared with it"
         )
     plan = comparison.loop_plans[seeding]
+    scene = chosen_scene(scene, plan)
     m, loops = len(comparison.path), comparison.loops
+    rows = [k * (m - 1) for k in range(loops + 1)]  # the start and the end of each loop
+    found = collisions(plan.lengths, plan.link_angles[rows], scene)
     fig, ax = figure_and_axes(ax, SQUARE)
+    obstacles = draw_scene(ax, scene)
     ax.plot(*comparison.path.T, "--", color=PATH_COLOR, lw=1, label="path")
-    draw_arm(ax, plan.joint_points[0], color="k", label="start")
+    draw_links(ax, plan.joint_points[0], scene, color="k", label="start")
     for k, alpha in zip(range(1, loops + 1), np.linspace(0.3, 1.0, loops)):
         label = f"after loop {k}" if k in (1, loops) else None
-        draw_arm(ax, plan.joint_points[k * (m - 1)], color=ARM_COLOR, alpha=alpha, label=label)
+        points = plan.joint_points[rows[k]]
+        draw_links(ax, points, scene, color=ARM_COLOR, alpha=alpha, label=label)
+    mark_collisions(ax, plan.joint_points[rows], found, obstacles)
     drift = comparison.summary[seeding].drift
     ax.set_title(f"seeding {seeding!r}: drift after {loops} loops {drift:.3g} rad")
     draw_base(ax)

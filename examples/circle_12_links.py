@@ -5,6 +5,8 @@ arm returns exactly to where it started after every loop (drift 0). "previous" s
 from the one before, so the configuration wanders along the redundant self-motion and after five
 loops the joints are far from where they began, though the end effector is on the circle
 throughout. Writes ``examples/figures/circle_12_links.png`` and prints the table (with the drift).
+The poses are drawn in a scene of no obstacles that checks self-collision, so a pose whose links
+cross would be marked in red.
 
 Run: ``python examples/circle_12_links.py``
 """
@@ -40,8 +42,9 @@ def main():
     FIGURE.parent.mkdir(parents=True, exist_ok=True)
     fig = plt.figure(figsize=(16, 9), dpi=100, layout="constrained")
     left, right = fig.subfigures(1, 2, width_ratios=[2, 1])
-    plot_comparison(comparison, fig=left)
-    plot_drift(comparison, "previous", ax=right.subplots())
+    crossing = planarik.Scene(self_collision=True)  # no obstacles: marks links that cross
+    plot_comparison(comparison, fig=left, scene=crossing)
+    plot_drift(comparison, "previous", ax=right.subplots(), scene=crossing)
     save(fig, FIGURE)
     print(f"\nwrote {FIGURE}")
 

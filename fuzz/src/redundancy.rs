@@ -139,6 +139,7 @@ pub fn run(data: &[u8]) {
         objective: objective.as_ref(),
         limits: limits.as_ref(),
         starts: 1 + r.below(3),
+        scene: None,
     };
 
     let rows = r.below(6) + 1;

@@ -317,7 +317,7 @@ CASES = [
         lambda: planarik.plan_batch(L, Q0, PATH, seeding="next"),
         InvalidInputError,
         "seeding",
-        ["'initial' or 'previous'", "next"],
+        ["'initial', 'previous' or 'graph'", "next"],
     ),
     (
         "wrt",

@@ -56,10 +56,16 @@ impl Unreachable {
 }
 
 impl Seeding {
-    /// Parses `"initial"` or `"previous"`.
+    /// Parses `"initial"` or `"previous"`. (`"graph"` is planned by the Python layer over
+    /// these calls, `planarik.graph`: the message names it so a misspelling lists it.)
     pub fn parse(name: &str) -> Result<Self> {
         let choices = [("initial", Self::Initial), ("previous", Self::Previous)];
-        parse("seeding", "'initial' or 'previous'", &choices, name)
+        parse(
+            "seeding",
+            "'initial', 'previous' or 'graph'",
+            &choices,
+            name,
+        )
     }
 }
 

@@ -17,7 +17,6 @@ import numpy as np
 
 from .arm import PlanarArm
 from .objective import Objective
-from .scene import Scene
 from .results import (
     STATUS_CLAMPED,
     STATUS_COLLISION,
@@ -27,6 +26,7 @@ from .results import (
     PlanBatchResult,
     SolveBatchResult,
 )
+from .scene import Scene
 
 __all__ = [
     "STATUS_CLAMPED",

@@ -21,8 +21,9 @@ self-motion is free. The graph planner keeps several exact poses per path point 
 Where no candidate of a point connects to the one before, that point is status 4 (its pose
 is the candidate of highest manipulability, or the least-penetrating pose when none is clear)
 and the graph starts afresh from it; a point whose poses all break the limits keeps status 3.
-Unreachable points are skipped (NaN, status 2); the next point connects to the last reachable one. Everything is deterministic: each path is planned
-alone, from fixed seeds, by calls whose results do not depend on the thread count.
+Unreachable points are skipped (NaN, status 2); the next point connects to the last reachable
+one. Everything is deterministic: each path is planned alone, from fixed seeds, by calls whose
+results do not depend on the thread count.
 
 Written in Python over the core's batched calls (two per path point): each point's
 candidates are solved in one batch and its edges certified in one batch.

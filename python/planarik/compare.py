@@ -100,6 +100,7 @@ def compare(
     objective=None,
     limits=None,
     starts=1,
+    scene=None,
 ) -> Comparison:
     """Plan ``path`` from ``q0`` with each seeding and summarise the plans.
 
@@ -133,6 +134,12 @@ def compare(
         optimised seedings and checked on every plan. Default: the arm's own limits, if any.
     starts : int, default 1
         Starting poses per point for the optimised seedings.
+    scene : Scene, optional
+        Obstacles (and self-collision) every seeding plans in, plain ones too (a hard
+        constraint: the plain sweep's pose where it is clear, moved clear where it is not);
+        ``"graph"`` joins the default seedings. The summary then counts the points with no
+        clear pose (status 4) and the transitions not certified clear, and gives the smallest
+        clearance.
 
     Returns
     -------
@@ -162,13 +169,15 @@ def compare(
     n_starts = int(starts)
     n_loops = positive_int("loops", loops)
     if seedings is None:
-        seedings = default_seedings(objective, limits)
+        seedings = default_seedings(objective, limits, scene)
     chosen = check_seedings(seedings, objective, limits)
     objectives = {s: s.resolve_objective(objective) for s in chosen}
 
     def plan_of(seeding: Seeding, points):
         if not seeding.optimised:
-            return plain_arm.plan(q0, points, seeding=seeding.start, unreachable=unreachable)
+            return plain_arm.plan(
+                q0, points, seeding=seeding.start, unreachable=unreachable, scene=scene
+            )
         return limited_arm.plan(
             q0,
             points,
@@ -176,6 +185,7 @@ def compare(
             unreachable=unreachable,
             objective=objectives[seeding],
             starts=n_starts,
+            scene=scene,
         )
 
     plans = {s.label: plan_of(s, path) for s in chosen}
@@ -188,7 +198,7 @@ def compare(
         if closed:
             loop_plans[s.label] = plan_of(s, repeat_loop(plan.path, n_loops))
             drifts = _drift_per_loop(loop_plans[s.label], plan.path.shape[0], n_loops)
-        summary[s.label] = summarise(plan, s.label, drifts, limits, q_start)
+        summary[s.label] = summarise(plan, s.label, drifts, limits, q_start, scene)
     optimised = any(s.optimised for s in chosen)
     return Comparison(
         lengths=lengths,
@@ -198,7 +208,12 @@ def compare(
         loops=n_loops,
         plans=plans,
         summary=Summary(
-            summary, loops=n_loops, closed=closed, limits=limits is not None, optimised=optimised
+            summary,
+            loops=n_loops,
+            closed=closed,
+            limits=limits is not None,
+            optimised=optimised,
+            scene=scene is not None,
         ),
         loop_plans=loop_plans,
         limits=None if limits is None else np.array(limits),

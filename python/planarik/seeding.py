@@ -18,6 +18,10 @@ from .objective import Objective
 __all__ = ["OPTIMISATIONS", "SEEDINGS", "Seeding", "seeding_label"]
 
 SEEDINGS = ("initial", "previous")
+STARTS = (*SEEDINGS, "graph")
+"""Every start a seeding may have: :data:`SEEDINGS`, and ``"graph"`` (candidate poses per
+point, the least joint motion through certified transitions; see :mod:`planarik.graph`), which
+a comparison includes by default when it has a scene."""
 OPTIMISATIONS = ("link", "joint", "limits", "objective")
 """What may follow ``+`` in a seeding's label: ``"link"`` and ``"joint"`` maximise that
 manipulability (``Objective("link")``, ``Objective("joint")``), ``"limits"`` keeps the joint
@@ -45,8 +49,8 @@ class Seeding:
     optimisation: str | None = None
 
     def __post_init__(self) -> None:
-        if not isinstance(self.start, str) or self.start not in SEEDINGS:
-            raise InvalidInputError(f"seeding: expected one of {SEEDINGS}, got {self.start!r}")
+        if not isinstance(self.start, str) or self.start not in STARTS:
+            raise InvalidInputError(f"seeding: expected one of {STARTS}, got {self.start!r}")
         if self.optimisation is not None and (
             not isinstance(self.optimisation, str) or self.optimisation not in OPTIMISATIONS
         ):
@@ -60,9 +64,9 @@ class Seeding:
         """The seeding labelled ``text``: ``"initial"``, ``"previous"``, optionally followed by
         ``+`` and one of :data:`OPTIMISATIONS` (``"initial+link"``, ...)."""
         start, plus, optimisation = text.partition("+")
-        if start not in SEEDINGS or (plus and optimisation not in OPTIMISATIONS):
+        if start not in STARTS or (plus and optimisation not in OPTIMISATIONS):
             raise InvalidInputError(
-                f"unknown seeding {text!r}; expected one of {SEEDINGS}, optionally "
+                f"unknown seeding {text!r}; expected one of {STARTS}, optionally "
                 f"followed by '+' and one of {OPTIMISATIONS}"
             )
         return cls(start, optimisation or None)
@@ -115,12 +119,17 @@ def _objective_tag(objective: Objective) -> str:
     return "objective"
 
 
-def default_seedings(objective: Objective | None, limits: Any) -> tuple[Seeding, ...]:
-    """Both seedings plain, and with an objective or limits also both optimised."""
+def default_seedings(
+    objective: Objective | None, limits: Any, scene: Any = None
+) -> tuple[Seeding, ...]:
+    """Both seedings plain (and ``"graph"`` with a scene), and with an objective or limits
+    also both optimised."""
     plain = tuple(Seeding(start) for start in SEEDINGS)
+    graph = (Seeding("graph"),) if scene is not None else ()
     if objective is None and limits is None:
-        return plain
-    return (*plain, *(Seeding.optimised_for(s.start, objective, True) for s in plain))
+        return (*plain, *graph)
+    optimised = tuple(Seeding.optimised_for(s.start, objective, True) for s in plain)
+    return (*plain, *graph, *optimised)
 
 
 def check_seedings(

@@ -16,12 +16,14 @@ from ._core import LIMIT_TOLERANCE
 from .angles import limit_violations, to_joint_angles, wrap
 from .batch import (
     STATUS_CLAMPED,
+    STATUS_COLLISION,
     STATUS_OUTSIDE_LIMITS,
     STATUS_SOLVED,
     STATUS_UNREACHABLE,
     forward_kinematics,
     manipulability,
 )
+from .scene import clearance
 
 __all__ = ["LIMIT_ATOL", "SeedingSummary", "Summary", "limit_violation", "summarise", "wrap_angle"]
 
@@ -98,6 +100,9 @@ class SeedingSummary:
     limits_broken: int | None = None
     max_limit_violation: float | None = None
     first_step: float = math.nan
+    collisions: int | None = None
+    min_clearance: float | None = None
+    uncertified: int | None = None
 
     @property
     def counts(self) -> str:
@@ -110,9 +115,17 @@ class Summary(dict):
     :meth:`to_markdown` to print them side by side."""
 
     def __init__(
-        self, rows: dict, *, loops: int, closed: bool, limits: bool = False, optimised=False
+        self,
+        rows: dict,
+        *,
+        loops: int,
+        closed: bool,
+        limits: bool = False,
+        optimised=False,
+        scene: bool = False,
     ) -> None:
         super().__init__(rows)
+        self.scene = scene
         self.loops = loops
         self.closed = closed
         self.limits = limits
@@ -125,7 +138,7 @@ class Summary(dict):
             "| metric | " + " | ".join(s.seeding for s in cols) + " |",
             "|---|" + "---:|" * len(cols),
         ]
-        rows = _markdown_rows(self.loops, self.closed, self.limits, self.optimised)
+        rows = _markdown_rows(self.loops, self.closed, self.limits, self.optimised, self.scene)
         for label, name in rows:
             cells = [_format_cell(getattr(s, name), digits) for s in cols]
             lines.append(f"| {label} | " + " | ".join(cells) + " |")
@@ -137,22 +150,29 @@ wrap_angle = wrap
 the name ``planarik.compare`` has always offered."""
 
 
-def summarise(plan, seeding, drifts, limits=None, q0=None) -> SeedingSummary:
+def summarise(plan, seeding, drifts, limits=None, q0=None, scene=None) -> SeedingSummary:
     """The :class:`SeedingSummary` of ``plan``, labelled ``seeding``, with the drift after each
     loop ``drifts`` (empty for an open path), checked against ``limits`` (or None), its first
-    step measured from ``q0`` (or NaN)."""
+    step measured from ``q0`` (or NaN), its poses and transitions against ``scene`` (or
+    None)."""
     status = np.asarray(plan.status)
     has_q = status != STATUS_UNREACHABLE
     m_link = _manipulability(plan, has_q, "link")
     m_joint = _manipulability(plan, has_q, "joint")
     theta = np.asarray(plan.joint_angles)
     steps = wrap_angle(np.diff(theta[has_q], axis=0))
-    on_path = (status == STATUS_SOLVED) | (status == STATUS_OUTSIDE_LIMITS)
+    on_path = np.isin(status, (STATUS_SOLVED, STATUS_OUTSIDE_LIMITS, STATUS_COLLISION))
     broken = worst = None
     if limits is not None:
         beyond = limit_violation(theta[has_q], limits)
         broken = int(np.count_nonzero(beyond > LIMIT_ATOL))
         worst = _stat(np.max, beyond) if beyond.size else 0.0
+    collisions = smallest = uncertified = None
+    if scene is not None:
+        gaps = clearance(plan.lengths, plan.link_angles[has_q], scene).distance
+        collisions = int(np.count_nonzero(status == STATUS_COLLISION))
+        smallest = _stat(np.min, gaps - scene.clearance)
+        uncertified = int(np.count_nonzero(~np.asarray(plan.transition_clear)[has_q]))
     first_step = math.nan
     if q0 is not None and has_q[0]:
         start = to_joint_angles(q0)
@@ -178,6 +198,9 @@ def summarise(plan, seeding, drifts, limits=None, q0=None) -> SeedingSummary:
         limits_broken=broken,
         max_limit_violation=worst,
         first_step=first_step,
+        collisions=collisions,
+        min_clearance=smallest,
+        uncertified=uncertified,
     )
 
 
@@ -216,8 +239,14 @@ def _stat(fn, values):
     return float(fn(values)) if values.size else math.nan
 
 
-def _markdown_rows(loops, closed, limits=False, optimised=False):
+def _markdown_rows(loops, closed, limits=False, optimised=False, scene=False):
     rows = [("points solved / clamped / unreachable", "counts")]
+    if scene:
+        rows += [
+            ("points with no pose clear of the scene (status 4)", "collisions"),
+            ("smallest clearance left (distance - clearance)", "min_clearance"),
+            ("transitions not certified clear", "uncertified"),
+        ]
     if limits:
         rows += [
             ("points breaking a joint limit", "limits_broken"),

@@ -75,7 +75,12 @@ def register(subparsers) -> argparse.ArgumentParser:
         help=f"intervals (N + 1 points; default {DEFAULT_STEPS}); with --waypoints, resample "
         "at equal arc length (default: use the points as given)",
     )
-    p.add_argument("--seeding", choices=("initial", "previous", "both"), default="both")
+    p.add_argument(
+        "--seeding",
+        choices=("initial", "previous", "graph", "both"),
+        default="both",
+        help="which seedings to plan (both: all of them; graph needs --scene)",
+    )
     p.add_argument("--loops", type=positive_int, default=5, help="loops for drift (closed path)")
     p.add_argument("--unreachable", choices=("nan", "clamp"), default="nan")
     redundancy = p.add_argument_group(
@@ -100,6 +105,20 @@ def register(subparsers) -> argparse.ArgumentParser:
         "--starts",
         metavar="K",
         help=f"starting poses per point, 1..{MAX_STARTS} (default 1)",
+    )
+    obstacles = p.add_argument_group(
+        "obstacles",
+        "Plan every seeding clear of the obstacles of a GeoJSON file (polygons, and points with "
+        "a 'radius' property as circles; docs/obstacles.md) and of itself; the table adds the "
+        "points with no clear pose, the smallest clearance and the uncertified transitions, "
+        "and the seeding 'graph' joins the columns.",
+    )
+    obstacles.add_argument("--scene", metavar="FILE", help="obstacles, .geojson or .json")
+    obstacles.add_argument(
+        "--link-radius", type=float, default=0.0, metavar="R", help="links are capsules of R"
+    )
+    obstacles.add_argument(
+        "--clearance", type=float, default=0.0, metavar="C", help="the gap links keep"
     )
     p.add_argument("--plot", metavar="FILE", help="figure of the plans and manipulability")
     p.add_argument("--animate", metavar="FILE", help=".gif or .mp4, one per seeding")
@@ -153,8 +172,11 @@ def _run(args) -> int:
     if args.fps is not None and not (math.isfinite(args.fps) and args.fps > 0):
         raise InvalidInputError(f"--fps: expected a finite number > 0, got {args.fps:g}")
     objective, joint_limits, starts = _redundancy(args, arm)
+    scene = _scene(args)
+    if args.seeding == "graph" and scene is None:
+        raise InvalidInputError("--seeding graph needs --scene")
     time_limits = _time_limits(args, arm.n)
-    seedings = _seedings(args.seeding, objective, joint_limits)
+    seedings = _seedings(args.seeding, objective, joint_limits, scene)
     labels = [s.label for s in seedings]
     outputs = check_outputs(args.out, args.trajectory, args.plot, args.animate, labels)
     path = _build_path(args, start)
@@ -168,6 +190,7 @@ def _run(args) -> int:
         objective=objective,
         limits=joint_limits,
         starts=starts,
+        scene=scene,
     )
     print(comparison.to_markdown())
     timed = None
@@ -179,10 +202,27 @@ def _run(args) -> int:
     return 0
 
 
-def _seedings(choice, objective, limits):
-    """The seedings to compare: those ``compare`` makes by default for the objective and limits
-    (the plain ones, then the same optimised), of the --seeding chosen."""
-    return tuple(s for s in default_seedings(objective, limits) if choice in ("both", s.start))
+def _seedings(choice, objective, limits, scene):
+    """The seedings to compare: those ``compare`` makes by default for the objective, limits
+    and scene (the plain ones, "graph" with a scene, then the optimised), of the --seeding
+    chosen."""
+    chosen = default_seedings(objective, limits, scene)
+    return tuple(s for s in chosen if choice in ("both", s.start))
+
+
+def _scene(args):
+    """The scene of --scene (with --link-radius and --clearance), or None; the file's errors
+    name the flag."""
+    if args.scene is None:
+        if args.link_radius != 0.0 or args.clearance != 0.0:
+            raise InvalidInputError("--link-radius and --clearance need --scene")
+        return None
+    from ..scene_io import from_geojson
+
+    try:
+        return from_geojson(args.scene, link_radius=args.link_radius, clearance=args.clearance)
+    except InvalidInputError as error:
+        raise InvalidInputError(f"--scene {args.scene}: {error}") from None
 
 
 def _redundancy(args, arm):

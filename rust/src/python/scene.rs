@@ -69,6 +69,30 @@ fn link_radius(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
 
 #[pymethods]
 impl PyScene {
+    /// A scene of shapely geometries: `planarik.scene_io.from_shapely` (the `shapely` extra).
+    #[classmethod]
+    #[pyo3(signature = (geometries, **keywords))]
+    fn from_shapely<'py>(
+        cls: &Bound<'py, pyo3::types::PyType>,
+        geometries: &Bound<'py, PyAny>,
+        keywords: Option<&Bound<'py, pyo3::types::PyDict>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let io = cls.py().import("planarik.scene_io")?;
+        io.getattr("from_shapely")?.call((geometries,), keywords)
+    }
+
+    /// A scene read from a GeoJSON file: `planarik.scene_io.from_geojson` (the `shapely` extra).
+    #[classmethod]
+    #[pyo3(signature = (path, **keywords))]
+    fn from_geojson<'py>(
+        cls: &Bound<'py, pyo3::types::PyType>,
+        path: &Bound<'py, PyAny>,
+        keywords: Option<&Bound<'py, pyo3::types::PyDict>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let io = cls.py().import("planarik.scene_io")?;
+        io.getattr("from_geojson")?.call((path,), keywords)
+    }
+
     #[new]
     #[pyo3(signature = (
         circles = None, polygons = None, link_radius = None, clearance = 0.0,

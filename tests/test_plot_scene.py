@@ -5,7 +5,6 @@ without a scene drawn as before, and a scene that is not a Scene refused."""
 
 import dataclasses
 import math
-import types
 from fractions import Fraction
 
 import matplotlib
@@ -76,8 +75,7 @@ def legend_texts(ax):
 
 def with_scene(plan, scene):
     """The plan as one planned with ``scene`` carries it (``plan.scene``)."""
-    fields = {f.name: getattr(plan, f.name) for f in dataclasses.fields(plan)}
-    return types.SimpleNamespace(**fields, scene=scene)
+    return dataclasses.replace(plan, scene=scene)
 
 
 def test_obstacles_are_drawn_as_the_scene_gives_them():

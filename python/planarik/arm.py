@@ -18,7 +18,6 @@ import numpy as np
 from . import _core
 from ._convert import as_float_array
 from .angles import limit_violations
-from .graph import plan_graph
 from .objective import Objective
 from .results import (
     STATUS_UNREACHABLE,
@@ -324,7 +323,8 @@ class PlanarArm:
             Sheng et al. 2006 baseline) solves each point from the previous point's solution,
             skipping unreachable points; ``"graph"`` keeps several candidate poses per point
             and picks the sequence of least joint motion whose every transition is certified
-            clear of the scene (:mod:`planarik.graph`; ``starts`` is not used).
+            clear of the scene (docs/obstacles.md; each candidate is solved from one start,
+            ``starts`` is not used).
         unreachable, threads, objective, starts, scene
             As in :meth:`solve_batch`, for every path point. "previous" seeding warm-starts
             each point from the previous point's chosen pose.
@@ -338,10 +338,6 @@ class PlanarArm:
         """
         q0 = as_float_array("q0", q0)
         paths = as_float_array("paths", paths)
-        if isinstance(seeding, str) and seeding == "graph":
-            q, m, status = self._plan_graph_batch(q0, paths, unreachable, objective, scene)
-            clear = None if scene is None else _core.transitions(self._core, q0, q, scene)
-            return PlanBatchResult(q, m, status, clear)
         q, m, status = self._core.plan_batch(
             q0,
             paths,
@@ -377,22 +373,15 @@ class PlanarArm:
         """
         path = as_float_array("path", path)
         q0 = as_float_array("q0", q0)
-        if isinstance(seeding, str) and seeding == "graph":
-            # The plain plan checks every input (names, shapes, values, "raise") first.
-            self._core.plan(q0, path, seeding="initial", unreachable=unreachable, starts=1)
-            q, m, status = plan_graph(
-                self, q0, path, unreachable=unreachable, objective=objective, scene=scene
-            )
-        else:
-            q, m, status = self._core.plan(
-                q0,
-                path,
-                seeding=seeding,
-                unreachable=unreachable,
-                objective=objective,
-                starts=starts,
-                scene=scene,
-            )
+        q, m, status = self._core.plan(
+            q0,
+            path,
+            seeding=seeding,
+            unreachable=unreachable,
+            objective=objective,
+            starts=starts,
+            scene=scene,
+        )
         points = np.full((len(path), self.n + 1, 2), np.nan)
         solved = status != STATUS_UNREACHABLE
         if solved.any():
@@ -401,35 +390,6 @@ class PlanarArm:
             return Plan(self.lengths, path.copy(), q, points, m, status, seeding)
         clear = _core.transitions(self._core, q0, q, scene)
         return Plan(self.lengths, path.copy(), q, points, m, status, seeding, scene, clear)
-
-    def _plan_graph_batch(
-        self,
-        q0: np.ndarray,
-        paths: np.ndarray,
-        unreachable: str,
-        objective: Objective | None,
-        scene: Scene | None,
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`plan_batch` with ``seeding="graph"``: every input checked by the plain plan
-        first, then each path planned alone (:mod:`planarik.graph`)."""
-        self._core.plan_batch(q0, paths, seeding="initial", unreachable=unreachable, starts=1)
-        batch = max(len(q0) if q0.ndim == 2 else 1, len(paths) if paths.ndim == 3 else 1)
-        rows = [
-            plan_graph(
-                self,
-                q0[b] if q0.ndim == 2 else q0,
-                paths[b] if paths.ndim == 3 else paths,
-                unreachable=unreachable,
-                objective=objective,
-                scene=scene,
-            )
-            for b in range(batch)
-        ]
-        points = paths.shape[-2]
-        q = np.stack([r[0] for r in rows]) if rows else np.zeros((0, points, self.n))
-        m = np.stack([r[1] for r in rows]) if rows else np.zeros((0, points))
-        status = np.stack([r[2] for r in rows]) if rows else np.zeros((0, points), np.uint8)
-        return q, m, status
 
     @classmethod
     def from_urdf(

@@ -20,8 +20,8 @@ __all__ = ["OPTIMISATIONS", "SEEDINGS", "Seeding", "seeding_label"]
 SEEDINGS = ("initial", "previous")
 STARTS = (*SEEDINGS, "graph")
 """Every start a seeding may have: :data:`SEEDINGS`, and ``"graph"`` (candidate poses per
-point, the least joint motion through certified transitions; see :mod:`planarik.graph`), which
-a comparison includes by default when it has a scene."""
+point, the least joint motion through certified transitions; docs/obstacles.md), which a
+comparison includes by default when it has a scene."""
 OPTIMISATIONS = ("link", "joint", "limits", "objective")
 """What may follow ``+`` in a seeding's label: ``"link"`` and ``"joint"`` maximise that
 manipulability (``Objective("link")``, ``Objective("joint")``), ``"limits"`` keeps the joint

@@ -377,7 +377,13 @@ pub(crate) fn to_area<const W: usize>(chain: &Chain, m: F<W>) -> F<W> {
 }
 
 /// Writes one resolved row's manipulability (NaN if unreachable), user units.
-fn put_measure(chain: &Chain, work: &mut Workspace, q: &[f64], code: Status, m: &mut f64) {
+pub(crate) fn put_measure(
+    chain: &Chain,
+    work: &mut Workspace,
+    q: &[f64],
+    code: Status,
+    m: &mut f64,
+) {
     *m = if code == Status::Unreachable {
         f64::NAN
     } else {

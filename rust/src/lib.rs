@@ -15,6 +15,7 @@ mod engine;
 mod error;
 mod fastmath;
 mod geometry;
+mod graph;
 mod kernel;
 mod lanes;
 mod layout;

@@ -23,6 +23,9 @@ pub enum Seeding {
     Initial,
     /// Each point from the previous point's solution (the Sheng et al. 2006 baseline).
     Previous,
+    /// Several candidate poses per point, the least joint motion through certified
+    /// transitions (`crate::graph`).
+    Graph,
 }
 
 /// Parses `name` as one of `choices`, or fails naming the option `arg`.
@@ -56,10 +59,13 @@ impl Unreachable {
 }
 
 impl Seeding {
-    /// Parses `"initial"` or `"previous"`. (`"graph"` is planned by the Python layer over
-    /// these calls, `planarik.graph`: the message names it so a misspelling lists it.)
+    /// Parses `"initial"`, `"previous"` or `"graph"`.
     pub fn parse(name: &str) -> Result<Self> {
-        let choices = [("initial", Self::Initial), ("previous", Self::Previous)];
+        let choices = [
+            ("initial", Self::Initial),
+            ("previous", Self::Previous),
+            ("graph", Self::Graph),
+        ];
         parse(
             "seeding",
             "'initial', 'previous' or 'graph'",

@@ -6,6 +6,7 @@
 use crate::chain::{Chain, Vec2};
 use crate::engine::{self, Independent, Previous, ResolvedPaths, ResolvedRows, Run};
 use crate::error::{Error, Result};
+use crate::graph::GraphPaths;
 use crate::kernel::goal;
 pub use crate::kernel::Single;
 use crate::kernel::Status;
@@ -271,6 +272,26 @@ pub fn plan_batch_into(
                 return engine::run(run, buffers, 50 * points * (n + 1), &job);
             }
             engine::run(run, buffers, points * (n + 1), &job)
+        }
+        // Candidates per point, each resolved, and the edges between them: parallel over
+        // paths.
+        Seeding::Graph => {
+            let job = GraphPaths {
+                paths: Previous {
+                    chain,
+                    q0,
+                    paths,
+                    points,
+                    clamp,
+                },
+                how: *how,
+            };
+            let buffers = (
+                Rows::new(out.link_angles, points * n),
+                Rows::new(out.manipulability, points),
+                Rows::new(out.status, points),
+            );
+            engine::run(run, buffers, 400 * points * (n + 1), &job)
         }
     }
 }

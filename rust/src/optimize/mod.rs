@@ -36,6 +36,7 @@ use crate::scene::{contacts::point_gap, Scene};
 use ascent::ascend;
 use feasibility::feasible;
 use problem::{joint_angles, link_angles, xy, Problem};
+pub(crate) use starts::extra_start;
 pub(crate) use workspace::Workspace;
 
 /// How a target's pose is chosen: an objective, joint limits, and how many starting poses.

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 /// Start `j >= 1`, joint angles into `theta`: a Weyl (additive recurrence) sequence over each
 /// joint's range, or the whole circle for a free joint. (The middle of the ranges is already
 /// one of the feasibility step's own tries.)
-pub(super) fn extra_start(limits: Option<&Limits>, j: usize, theta: &mut [f64]) {
+pub(crate) fn extra_start(limits: Option<&Limits>, j: usize, theta: &mut [f64]) {
     for (k, slot) in theta.iter_mut().enumerate() {
         // Fractional parts of square roots of primes: a fixed low-discrepancy direction per joint.
         let alpha = f64::from(PRIMES[k % PRIMES.len()]).sqrt().fract();

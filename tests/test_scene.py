@@ -11,6 +11,7 @@ from fractions import Fraction
 import mpmath
 import numpy as np
 import pytest
+from exact_segments import exact, point_segment2, segment_polygon, segment_segment, sqrt
 
 import planarik
 from planarik import Scene
@@ -18,92 +19,6 @@ from planarik import Scene
 mpmath.mp.dps = 40
 # The core's distances are a few roundings of coordinates of size <= 4: well within this.
 TOL = 32 * np.finfo(float).eps * 4
-
-
-def sub(u, v):
-    return (u[0] - v[0], u[1] - v[1])
-
-
-def cross(u, v):
-    return u[0] * v[1] - u[1] * v[0]
-
-
-def dot(u, v):
-    return u[0] * v[0] + u[1] * v[1]
-
-
-def exact(p):
-    return (Fraction(p[0]), Fraction(p[1]))
-
-
-def point_segment2(p, a, b):
-    """Squared distance from p to segment ab, exactly."""
-    d, w = sub(b, a), sub(p, a)
-    length2 = dot(d, d)
-    t = min(max(dot(w, d) / length2, 0), 1) if length2 else Fraction(0)
-    e = (w[0] - t * d[0], w[1] - t * d[1])
-    return dot(e, e)
-
-
-def meets(a, b, c, d):
-    def sign(x):
-        return (x > 0) - (x < 0)
-
-    def on(u, v, p):
-        return all(min(u[i], v[i]) <= p[i] <= max(u[i], v[i]) for i in range(2))
-
-    o = [sign(cross(sub(b, a), sub(p, a))) for p in (c, d)]
-    o += [sign(cross(sub(d, c), sub(p, c))) for p in (a, b)]
-    if o[0] * o[1] < 0 and o[2] * o[3] < 0:
-        return True
-    pts = [(a, b, c), (a, b, d), (c, d, a), (c, d, b)]
-    return any(oi == 0 and on(*t) for oi, t in zip(o, pts))
-
-
-def sqrt(x):
-    return mpmath.sqrt(mpmath.mpf(x.numerator) / x.denominator)
-
-
-def segment_segment(a, b, c, d):
-    nearest = min(point_segment2(a, c, d), point_segment2(b, c, d))
-    nearest = min(nearest, point_segment2(c, a, b), point_segment2(d, a, b))
-    return -sqrt(nearest) if meets(a, b, c, d) else sqrt(nearest)
-
-
-def inside(ring, p):
-    """Crossing number, exactly (p not on the boundary in these cases, measure zero)."""
-    crossings = 0
-    for u, v in zip(ring, ring[1:] + ring[:1]):
-        if (u[1] > p[1]) != (v[1] > p[1]):
-            x = u[0] + (p[1] - u[1]) * (v[0] - u[0]) / (v[1] - u[1])
-            crossings += x > p[0]
-    return crossings % 2 == 1
-
-
-def signed_to_polygon(ring, p):
-    to_boundary = min(point_segment2(p, u, v) for u, v in zip(ring, ring[1:] + ring[:1]))
-    return -sqrt(to_boundary) if inside(ring, p) else sqrt(to_boundary)
-
-
-def segment_polygon(a, b, ring):
-    """The least signed distance of a point of ab: a grid of 400, then golden sections."""
-
-    def f(t):
-        t = Fraction(t)
-        return signed_to_polygon(ring, (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])))
-
-    grid = [Fraction(k, 400) for k in range(401)]
-    k = min(range(401), key=lambda i: f(grid[i]))
-    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, 400)]
-    phi = (mpmath.sqrt(5) - 1) / 2
-    lo, hi = mpmath.mpf(lo.numerator) / lo.denominator, mpmath.mpf(hi.numerator) / hi.denominator
-    for _ in range(120):
-        m1, m2 = hi - phi * (hi - lo), lo + phi * (hi - lo)
-        if f(Fraction(str(m1))) < f(Fraction(str(m2))):
-            hi = m2
-        else:
-            lo = m1
-    return min(f(Fraction(str(lo))), f(grid[0]), f(grid[400]))
 
 
 def links(lengths, q):

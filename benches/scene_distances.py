@@ -87,7 +87,8 @@ def _boundary_distance(p, ring):
 def _depth_candidates(a, b, ring):
     """(..., C) parameters ``t`` in [0, 1] of the points of segments ``a + t (b - a)`` (..., 2)
     where the distance to the boundary of ``ring`` (..., m, 2) may be largest: both ends, and
-    where two of the vertex and edge-line distances are equal."""
+    where two of the vertex and edge-line distances are equal (the lines taken whole, beyond
+    their edges: a superset of the candidates, each measured afterwards)."""
     d = (b - a)[..., None, None, :]  # against the pairs (i, j) of features: (..., m, m, 2)
     a_ = a[..., None, None, :]
     vi, vj = ring[..., :, None, :], ring[..., None, :, :]

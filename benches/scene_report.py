@@ -57,6 +57,8 @@ NOT_BUILT = (
     "scene= is not in this build of planarik (no planarik.STATUS_COLLISION): skipped; "
     "rebuild the core once the scene branch is merged"
 )
+#: No obstacles, only the links kept from each other.
+SELF = planarik.Scene(self_collision=True)
 #: Every row's goal: ``{name: (shown, test of the measured value)}``, in one place.
 GOALS = {
     "solved, starts=1": (">= 95%", lambda share: share >= 0.95),
@@ -92,12 +94,12 @@ def check(goals, label, measured, goal=None, value=None):
     """Print one row: what was measured, its goal and PASS/MISS, and record the outcome; a row
     without a goal (a baseline) prints "-" and is not recorded."""
     if goal is None:
-        print(f"  {label:<46} {measured:<42} target -")
+        print(f"  {label:<48} {measured:<42} target -")
         return
     shown, test = GOALS[goal]
     passed = bool(test(value))
     goals.append((label, passed))
-    print(f"  {label:<46} {measured:<42} target {shown:<9} {'PASS' if passed else 'MISS'}")
+    print(f"  {label:<48} {measured:<42} target {shown:<9} {'PASS' if passed else 'MISS'}")
 
 
 def timed(contenders, rounds):
@@ -208,8 +210,11 @@ def table_slsqp(n, cases, rounds, goals):
         runs.append(slsqp_solve(lengths, start, target, scene))
     slsqp_share = float(np.mean([r.success for r in runs]))
     slsqp_s = sum(r.seconds for r in runs) / len(runs)
-    exits = dict(sorted(Counter(r.status for r in runs).items()))
-    print(f"  scipy {scipy.__version__}, SLSQP's exit statuses: {exits}")
+    exits = sorted(Counter((r.status, r.message) for r in runs).items())
+    print(
+        f"  scipy {scipy.__version__}, SLSQP's exits: "
+        + "; ".join(f"{count} x {status} {message!r}" for (status, message), count in exits)
+    )
     check(goals, f"n={n}: SLSQP solved", f"{slsqp_share:.1%}, {slsqp_s * 1e3:.1f} ms per target")
     if not SCENE_READY:
         print("  " + NOT_BUILT)
@@ -255,6 +260,15 @@ def plan_calls(cases, seeding, with_scene=False, objective=None):
     return [lambda c=c: call(c) for c in cases]
 
 
+def graph_refused():
+    """None if this build plans with ``seeding="graph"``, else its error message."""
+    try:
+        planarik.plan_batch([1.0, 1.0], [0.0, 0.0], [[1.0, 1.0]], seeding="graph", scene=SELF)
+    except (planarik.PlanarikError, ValueError, TypeError) as err:
+        return str(err)
+    return None
+
+
 def refuted(lengths, q0, q, certified, scene):
     """How many certified transitions have a sampled pose closer than ``scene.clearance``: the
     straight motion in link angles into each point, from the previous one (``q0`` for the
@@ -271,17 +285,19 @@ def table_paths(n, cases, rounds, goals):
     points = len(cases[0][2])
     print(f"\n3. planted paths, n={n}: {len(cases)} paths of {points} points, from the first pose")
     contenders = {"objective": plan_calls(cases, seeding="previous", objective=OBJECTIVE)}
-    if SCENE_READY:
-        for seeding in ("graph", "previous"):
-            contenders[seeding] = plan_calls(cases, seeding=seeding, with_scene=True)
+    seedings = ("graph", "previous") if SCENE_READY else ()
+    if SCENE_READY and (why := graph_refused()) is not None:
+        print(f"  seeding='graph' is refused by this build ({why}): only 'previous' runs")
+        seedings = ("previous",)
+    for seeding in seedings:
+        contenders[seeding] = plan_calls(cases, seeding=seeding, with_scene=True)
     best = timed(contenders, rounds)
     per_objective = best["objective"][0] / (len(cases) * points) * 1e6
     if not SCENE_READY:
         print(f"  the plan with {OBJECTIVE!r}, no scene: {per_objective:.2f} us per point")
         print("  " + NOT_BUILT)
         return
-    shares = {}
-    for seeding in ("graph", "previous"):
+    for seeding in seedings:
         seconds, plans = best[seeding]
         whole, wrong = [], 0
         for (lengths, q_motion, path, scene), plan in zip(cases, plans):
@@ -289,10 +305,9 @@ def table_paths(n, cases, rounds, goals):
             ok = on_target_and_clear(lengths, q, path, scene)
             whole.append(bool((plan.status[0] == 0).all() and certified.all() and ok.all()))
             wrong += refuted(lengths, q_motion[0], q, certified, scene)
-        shares[seeding] = float(np.mean(whole))
         label = f"n={n} {seeding}: all points 0, all moves certified"
         if seeding == "graph":
-            check(goals, label, share(whole), "paths, graph", shares["graph"])
+            check(goals, label, share(whole), "paths, graph", float(np.mean(whole)))
         else:
             check(goals, label, share(whole))
         check(
@@ -320,17 +335,16 @@ def table_self_collision(goals):
     q0 = np.radians(np.linspace(120, -60, 12))
     start = planarik.PlanarArm(lengths).end_effector(q0)
     looped = repeat_loop(paths.circle(start - (0.0, 2.0), 2.0, 72, start_angle=math.pi / 2), 5)
-    alone = planarik.Scene(self_collision=True)
     print(f"\n4. self-collision: the 12-link circle (r=2, 72 steps, 5 loops), {len(looped)} points")
     plain = planarik.plan_batch(lengths, q0, looped, seeding="previous", threads=1).link_angles[0]
-    crossing = int(np.count_nonzero(planarik.clearance(lengths, plain, alone).distance < 0))
+    crossing = int(np.count_nonzero(planarik.clearance(lengths, plain, SELF).distance < 0))
     print(f"  without scene=: {crossing} of {len(looped)} poses cross themselves")
     if not SCENE_READY:
         print("  " + NOT_BUILT)
         return
-    plan = planarik.plan_batch(lengths, q0, looped, seeding="previous", scene=alone, threads=1)
+    plan = planarik.plan_batch(lengths, q0, looped, seeding="previous", scene=SELF, threads=1)
     q = plan.link_angles[0]
-    crossing = int(np.count_nonzero(planarik.clearance(lengths, q, alone).distance < 0))
+    crossing = int(np.count_nonzero(planarik.clearance(lengths, q, SELF).distance < 0))
     status4 = np.count_nonzero(plan.status[0] == planarik.STATUS_COLLISION)
     measured = f"{crossing} of {len(looped)} ({status4} status 4, "
     measured += f"{np.mean(plan.transition_clear[0]):.1%} moves certified)"

@@ -17,6 +17,11 @@ Jacobian has rank 1 and SLSQP's first subproblem is singular (exit 6 on every pl
 tried), so the report starts SLSQP from the plain sweep's answer instead (on the target,
 colliding): the least motion out of collision.
 
+Where a link crosses a polygon its distance (minus the depth of its deepest point, on the
+polygon's medial axis) is often flat under small motions, so its row of the Jacobian is zero
+and SLSQP cannot see the way out: it then stops with exit 8 ("Positive directional derivative
+for linesearch"), or runs out of iterations (exit 9) crawling along such constraints.
+
 A result succeeds when its end effector is within ``1e-9 x reach`` of the target and
 ``planarik.clearance`` finds it at least ``scene.clearance - 1e-12`` from everything: the
 same judge as for planarik's poses, not SLSQP's own ``success`` flag.
@@ -43,12 +48,13 @@ CLEAR_SLACK = 1e-12
 @dataclass(frozen=True)
 class SlsqpRun:
     """One SLSQP solve: the pose, whether it succeeded (:func:`on_target_and_clear`), the time,
-    and SciPy's own exit status and iteration count."""
+    and SciPy's own exit status, its message and the iteration count."""
 
     q: np.ndarray
     success: bool
     seconds: float
     status: int
+    message: str
     iterations: int
 
 
@@ -106,4 +112,4 @@ def slsqp_solve(lengths, q_start, target, scene, maxiter=300):
     )
     seconds = time.perf_counter() - t0
     ok = bool(on_target_and_clear(lengths, res.x, target, scene))
-    return SlsqpRun(res.x, ok, seconds, int(res.status), int(res.nit))
+    return SlsqpRun(res.x, ok, seconds, int(res.status), str(res.message), int(res.nit))

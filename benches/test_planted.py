@@ -138,11 +138,17 @@ def test_planted_scene_keeps_its_promises(n, link_radius, clearance, seed):
         clearance,
         True,
     )
-    # q_clear is clear: NumPy and the core agree, and every obstacle keeps the margin.
+    # q_clear is clear: NumPy and the core agree, on the whole scene and obstacle by obstacle,
+    # and every obstacle keeps the margin.
     mine = sd.least_distance(lengths, q_clear, scene)
     core = float(planarik.clearance(lengths, q_clear, scene).distance)
     assert abs(mine - core) <= AGREE and min(mine, core) >= clearance
-    assert sd.obstacle_distances(lengths, q_clear, scene).min() >= clearance + planted.MARGIN
+    each = sd.obstacle_distances(lengths, q_clear, scene).min(axis=0)  # (8,)
+    shapes = [{"circles": [c]} for c in scene.circles] + [{"polygons": [r]} for r in scene.polygons]
+    for shape, distance in zip(shapes, each):
+        alone = Scene(**shape, link_radius=link_radius, self_collision=False)
+        assert abs(float(planarik.clearance(lengths, q_clear, alone).distance) - distance) <= AGREE
+    assert each.min() >= clearance + planted.MARGIN
     assert np.hypot(*(target - end_effector(lengths, q_clear))) <= 1e-12 * n
     # What a user gets without scene= collides.
     plain = planarik.solve_batch(lengths, np.zeros(n), target[None]).link_angles[0]

@@ -24,7 +24,10 @@ reach) and ``planarik.clearance`` finds it at least ``scene.clearance`` from eve
 so every call solves one target (or plans one path), planarik's and the plain solve's alike;
 calls run on one thread, interleaved, best of a few rounds. Each row prints its target from
 :data:`GOALS` and PASS or MISS ("-" for a baseline). Where the issue's own numbers were not
-at hand, the targets are assumptions, set in :data:`GOALS` alone. The parts that need
+at hand, the targets are the project's (planted scenes: >= 90% collision-free with one start,
+>= 99% with 8; cost <= 100x the plain solve; >= 100x faster than SLSQP at its success or better;
+planted paths: >= 95% all clear and certified with "graph", at <= 20x the optimised plan's cost
+per point; the 12-link circle: 0 crossing poses), set in :data:`GOALS` alone. The parts that need
 ``scene=`` say so when this build of planarik has none, and the script then exits with 2.
 """
 
@@ -61,17 +64,17 @@ NOT_BUILT = (
 SELF = planarik.Scene(self_collision=True)
 #: Every row's goal: ``{name: (shown, test of the measured value)}``, in one place.
 GOALS = {
-    "solved, starts=1": (">= 95%", lambda share: share >= 0.95),
+    "solved, starts=1": (">= 90%", lambda share: share >= 0.90),
     "solved, starts=8": (">= 99%", lambda share: share >= 0.99),
     "false status 0": ("= 0", lambda count: count == 0),
     "cost, starts=1": ("<= 100x", lambda ratio: ratio <= 100),
-    "cost, starts=8": ("<= 300x", lambda ratio: ratio <= 300),
+    "cost, starts=8": ("<= 100x", lambda ratio: ratio <= 100),
     "vs SLSQP, solved": (">= SLSQP", lambda shares: shares[0] >= shares[1]),
     "vs SLSQP, speed": (">= 100x", lambda ratio: ratio >= 100),
-    "paths, graph": (">= 99%", lambda share: share >= 0.99),
+    "paths, graph": (">= 95%", lambda share: share >= 0.95),
     "refuted transitions": ("= 0", lambda count: count == 0),
     "path cost, graph": ("<= 20x", lambda ratio: ratio <= 20),
-    "path cost, previous": ("<= 5x", lambda ratio: ratio <= 5),
+    "path cost, previous": ("-", lambda ratio: True),
     "crossing poses, scene": ("= 0", lambda count: count == 0),
 }
 #: A certified transition is sampled at this many points to try to refute it.

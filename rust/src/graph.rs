@@ -4,11 +4,13 @@
 //! cannot help where an obstacle blocks that branch although another part of the self-motion
 //! is free. This planner keeps several exact poses per path point:
 //!
-//! 1. **Candidates.** At each point, the poses resolved (with the scene, limits and objective;
-//!    one start each) from every candidate of the point before (continuation along several
-//!    branches) and from [`EXTRA_SEEDS`] fixed seeds (the optimiser's deterministic extra
-//!    starts); those clear of the scene and within the limits are kept, continuations first,
-//!    near-duplicates dropped, at most [`CANDIDATES`].
+//! 1. **Candidates.** At each point, the continuations of every candidate of the point before
+//!    (the least-norm joint move onto the new point, moved clear and uphill as the optimiser
+//!    does, [`track`]; where that fails, the point resolved from that candidate) and the
+//!    points resolved from [`EXTRA_SEEDS`] fixed seeds (the optimiser's deterministic extra
+//!    starts), all with the scene, limits and objective and one start each; those clear of the
+//!    scene and within the limits are kept, continuations first, near-duplicates dropped, at
+//!    most [`CANDIDATES`].
 //! 2. **Edges.** Between consecutive candidates where the straight motion in link angles is
 //!    certified clear ([`crate::scene::transition`]). The plan starts at `q0`: the motion from
 //!    `q0` into the first point counts too.
@@ -28,9 +30,11 @@
 
 use crate::chain::Chain;
 use crate::engine::{internal, put_measure, PathsOut, Previous};
+use crate::kernel::goal;
 use crate::kernel::Status;
+use crate::lanes::{F, P};
 use crate::limits::wrap;
-use crate::optimize::{extra_start, resolve, Redundancy, Workspace};
+use crate::optimize::{extra_start, resolve, track, Redundancy, Workspace};
 use crate::parallel::Stop;
 use crate::scene::transition::{certified, Certify};
 
@@ -165,25 +169,25 @@ impl Planner<'_> {
         let mut totals = vec![0.0];
         for (point, xy) in path.chunks_exact(2).enumerate() {
             let target = internal(self.chain, crate::Vec2::new(xy[0], xy[1]));
+            let lanes = P::new(F([target.x]), F([target.y]));
+            let reachable = goal(self.chain, lanes, P::zero()).reachable.get(0);
             let mut solved: Vec<(Vec<f64>, Status)> = Vec::new();
-            for seed in previous.iter().chain(&self.seeds) {
+            for (k, seed) in previous.iter().chain(&self.seeds).enumerate() {
                 if stop() {
                     return None;
                 }
                 let mut q = vec![0.0; n];
                 self.work.continue_path(false);
-                let (how, chain) = (&self.how, self.chain);
-                let code = resolve(
-                    chain,
-                    how,
-                    seed,
-                    q0,
-                    target,
-                    clamp,
-                    stop,
-                    &mut self.work,
-                    &mut q,
-                );
+                let (how, chain, work) = (&self.how, self.chain, &mut self.work);
+                // A continuation moves as little as it must (certifiable), where it can.
+                let tracked = k < previous.len()
+                    && reachable
+                    && track(chain, how, seed, target, stop, work, &mut q);
+                let code = if tracked {
+                    Status::Solved
+                } else {
+                    resolve(chain, how, seed, q0, target, clamp, stop, work, &mut q)
+                };
                 solved.push((q, code));
             }
             if solved.iter().all(|(_, code)| *code == Status::Unreachable) {

@@ -35,6 +35,7 @@ use crate::objective::{Goal, Objective, Scored};
 use crate::scene::{contacts::point_gap, Scene};
 use ascent::ascend;
 use feasibility::feasible;
+
 use problem::{joint_angles, link_angles, xy, Problem};
 pub(crate) use starts::extra_start;
 pub(crate) use workspace::Workspace;
@@ -397,6 +398,67 @@ fn hopeless(chain: &Chain, scene: &Scene, target: Vec2) -> bool {
     let end = [target.x * chain.scale(), target.y * chain.scale()];
     point_gap(scene, [0.0, 0.0], scene.radius(0)) < 0.0
         || point_gap(scene, end, scene.radius(n - 1)) < 0.0
+}
+
+/// The least-norm move from `seed` (link angles) onto `target` (internal units, in reach):
+/// Newton steps of the joints (within the limits' box around the seed), made exact by the
+/// sweep, then out of collision and uphill as [`resolve`] does, into `q` (link angles in
+/// `(-pi, pi]`). A path's continuation that moves no more than it must, so that the motion
+/// from the seed can be certified clear. Whether it ended within the limits and clear; if not,
+/// `q` is untouched and the caller resolves the point instead.
+pub(crate) fn track(
+    chain: &Chain,
+    how: &Redundancy<'_>,
+    seed: &[f64],
+    target: Vec2,
+    stop: &dyn Fn() -> bool,
+    work: &mut Workspace,
+    q: &mut [f64],
+) -> bool {
+    joint_angles(seed, &mut work.current);
+    work.current
+        .iter_mut()
+        .for_each(|angle| *angle = wrap(*angle));
+    let problem = Problem {
+        chain,
+        limits: how.limits,
+        scene: how.scene,
+        target,
+    };
+    match how.limits {
+        Some(limits) => work.bounds.around(limits, &work.current),
+        None => work.bounds.unbounded(),
+    }
+    let (scratch, steps, held) = (&mut work.scratch, &mut work.steps, &work.none_held);
+    if !feasibility::newton(
+        &problem,
+        scratch,
+        steps,
+        &work.bounds,
+        held,
+        &mut work.current,
+    ) {
+        return false;
+    }
+    let goal = how.objective.map(|objective| Scored {
+        chain,
+        limits: how.limits,
+        objective,
+        target,
+    });
+    let mut row = Row {
+        problem,
+        goal,
+        work,
+    };
+    if !row.clear() {
+        return false;
+    }
+    row.work.from_anchor = false;
+    row.climb(stop);
+    link_angles(&row.work.current, q);
+    q.iter_mut().for_each(|angle| *angle = wrap(*angle));
+    true
 }
 
 /// Two links: the sweep's pose (in `work.best`) or its mirror image, the first that keeps the

@@ -195,6 +195,12 @@ impl Bounds {
         }
     }
 
+    /// No box: every joint free.
+    pub fn unbounded(&mut self) {
+        self.lo.fill(f64::NEG_INFINITY);
+        self.hi.fill(f64::INFINITY);
+    }
+
     /// The box of `limits` around `theta`.
     pub fn around(&mut self, limits: &Limits, theta: &[f64]) {
         for (k, &angle) in theta.iter().enumerate() {

@@ -1,7 +1,7 @@
 //! How near a pose comes to the scene: the least signed distance over every link and obstacle
 //! and, with self-collision, every pair of links that are not neighbours, and which it is.
 
-use super::distance::{segment_circle, segment_polygon, segment_segment, Pt};
+use super::distance::{beyond_ball, segment_circle, segment_polygon, segment_segment, Pt};
 use super::Scene;
 
 /// What the nearest thing to a pose is.
@@ -38,9 +38,9 @@ pub fn nearest(scene: &Scene, points: &[Pt]) -> Nearest {
         link: 0,
         other: 0,
     };
-    let mut offer = |distance: f64, kind: NearestKind, link: usize, other: usize| {
+    let offer = |best: &mut Nearest, distance: f64, kind: NearestKind, link: usize, other| {
         if distance < best.distance {
-            best = Nearest {
+            *best = Nearest {
                 distance,
                 kind: Some(kind),
                 link,
@@ -53,11 +53,15 @@ pub fn nearest(scene: &Scene, points: &[Pt]) -> Nearest {
         let (a, b, r) = (points[k], points[k + 1], scene.radius(k));
         for (i, c) in scene.circles.iter().enumerate() {
             let d = segment_circle(a, b, [c[0], c[1]], c[2]);
-            offer(d - r, NearestKind::Obstacle, k, i);
+            offer(&mut best, d - r, NearestKind::Obstacle, k, i);
         }
         let first = scene.circles.len();
         for (i, ring) in scene.polygons.iter().enumerate() {
+            if beyond_ball(a, b, scene.balls[i]) - r >= best.distance {
+                continue; // cannot be nearer than the nearest so far (ties keep the first)
+            }
             offer(
+                &mut best,
                 segment_polygon(a, b, ring) - r,
                 NearestKind::Obstacle,
                 k,
@@ -70,6 +74,7 @@ pub fn nearest(scene: &Scene, points: &[Pt]) -> Nearest {
             for j in i + 2..n {
                 let d = segment_segment(points[i], points[i + 1], points[j], points[j + 1]);
                 offer(
+                    &mut best,
                     d - scene.radius(i) - scene.radius(j),
                     NearestKind::Link,
                     i,

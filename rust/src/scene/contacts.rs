@@ -9,8 +9,8 @@
 
 use super::depth::deepest_point;
 use super::distance::{
-    contains, edges, length, nearest_on, point_segment, segment_circle, segment_polygon,
-    segment_segment, Pt,
+    beyond_ball, contains, edges, length, nearest_on, point_segment, segment_circle,
+    segment_polygon, segment_segment, Pt,
 };
 use super::Scene;
 
@@ -129,7 +129,11 @@ pub(crate) fn contacts(scene: &Scene, points: &[Pt], within: f64, out: &mut Vec<
                 let c = scene.circles[i];
                 segment_circle(a, b, [c[0], c[1]], c[2])
             } else {
-                segment_polygon(a, b, &scene.polygons[i - scene.circles.len()])
+                let p = i - scene.circles.len();
+                if beyond_ball(a, b, scene.balls[p]) - required >= within {
+                    continue; // far: its gap is at least `within`
+                }
+                segment_polygon(a, b, &scene.polygons[p])
             };
             if signed - required >= within {
                 continue;

@@ -98,15 +98,22 @@ pub(crate) fn nearest_on(p: Pt, a: Pt, b: Pt) -> Pt {
 /// The signed distance between segments `ab` and `cd`: negative when they cross (see the
 /// module doc), 0 when they touch.
 pub(crate) fn segment_segment(a: Pt, b: Pt, c: Pt, d: Pt) -> f64 {
-    let nearest = point_segment(a, c, d)
-        .min(point_segment(b, c, d))
-        .min(point_segment(c, a, b))
-        .min(point_segment(d, a, b));
+    let nearest = apart(a, b, c, d);
     if segments_meet(a, b, c, d) {
         0.0 - nearest // 0.0, not -0.0, when they touch
     } else {
         nearest
     }
+}
+
+/// The distance between segments `ab` and `cd` that do not meet: the least of the four
+/// endpoint-to-segment distances (the nearest points of two disjoint segments include an
+/// endpoint).
+fn apart(a: Pt, b: Pt, c: Pt, d: Pt) -> f64 {
+    point_segment(a, c, d)
+        .min(point_segment(b, c, d))
+        .min(point_segment(c, a, b))
+        .min(point_segment(d, a, b))
 }
 
 /// The signed distance from segment `ab` to the circle of centre `c` and radius `r`.
@@ -147,8 +154,17 @@ pub(crate) fn segment_polygon(a: Pt, b: Pt, ring: &[Pt]) -> f64 {
     if meets {
         0.0 - super::depth::deepest(a, b, ring)
     } else {
+        // No edge meets the segment (just decided): their distances need no second test.
         edges(ring)
-            .map(|(u, v)| segment_segment(a, b, u, v))
+            .map(|(u, v)| apart(a, b, u, v))
             .fold(f64::INFINITY, f64::min)
     }
+}
+
+/// A lower bound on the distance from segment `ab` to a polygon inside the ball `(centre,
+/// radius)`: cheap, to skip polygons that are far (a few roundings on the safe side).
+#[inline]
+pub(crate) fn beyond_ball(a: Pt, b: Pt, (centre, radius): (Pt, f64)) -> f64 {
+    let d = point_segment(centre, a, b) - radius;
+    d - 1e-12 * (d.abs() + radius + centre[0].abs() + centre[1].abs())
 }

@@ -29,6 +29,10 @@ pub struct Scene {
     pub clearance: f64,
     /// Whether links that are not neighbours keep `radius_i + radius_j + clearance` apart.
     pub self_collision: bool,
+    /// Each polygon's enclosing ball: the vertices' mean and the farthest vertex's distance
+    /// (enlarged a hair). A link farther from a ball than the distance asked about needs no
+    /// exact test ([`distance::beyond_ball`]).
+    pub(crate) balls: Vec<(Pt, f64)>,
 }
 
 fn bad(field: &'static str, index: Vec<usize>, message: String) -> Error {
@@ -83,6 +87,21 @@ fn check_simple(p: usize, ring: &[Pt]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The enclosing ball of `ring`: the vertices' mean, and the farthest vertex's distance from
+/// it enlarged by a relative `1e-12` (its rounding).
+fn ball(ring: &[Pt]) -> (Pt, f64) {
+    let m = ring.len() as f64;
+    let centre = [
+        ring.iter().map(|p| p[0]).sum::<f64>() / m,
+        ring.iter().map(|p| p[1]).sum::<f64>() / m,
+    ];
+    let far = ring
+        .iter()
+        .map(|p| distance::length(p[0] - centre[0], p[1] - centre[1]))
+        .fold(0.0, f64::max);
+    (centre, far * (1.0 + 1e-12) + f64::MIN_POSITIVE)
 }
 
 impl Scene {
@@ -142,12 +161,14 @@ impl Scene {
             let message = format!("must be a finite number >= 0, got {clearance}");
             return Err(bad("clearance", vec![], message));
         }
+        let balls = polygons.iter().map(|ring| ball(ring)).collect();
         Ok(Self {
             circles,
             polygons,
             link_radius,
             clearance,
             self_collision,
+            balls,
         })
     }
 

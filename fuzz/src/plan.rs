@@ -197,6 +197,9 @@ pub fn run(data: &[u8]) {
                 }
                 initial_q = Some(q.clone());
             }
+            // Not fuzzed here (see the seedings this target draws): the graph planner's own
+            // properties are checked by tests/test_avoid.py and tests/test_transitions.py.
+            Seeding::Graph => {}
             Seeding::Previous => {
                 if let Some(initial) = &initial_q {
                     for b in (0..batch).filter(|_| points > 0) {

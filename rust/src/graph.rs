@@ -6,11 +6,12 @@
 //!
 //! 1. **Candidates.** At each point, the continuations of every candidate of the point before
 //!    (the least-norm joint move onto the new point, moved clear and uphill as the optimiser
-//!    does, [`track`]; where that fails, the point resolved from that candidate) and the
+//!    does, [`track`]; where that fails or its motion does not certify, the point resolved
+//!    from that candidate) and the
 //!    points resolved from [`EXTRA_SEEDS`] fixed seeds (the optimiser's deterministic extra
 //!    starts), all with the scene, limits and objective and one start each; those clear of the
 //!    scene and within the limits are kept, continuations first, near-duplicates dropped, at
-//!    most [`CANDIDATES`].
+//!    most [`CANDIDATES`] (the seeds are not solved once the continuations fill them).
 //! 2. **Edges.** Between consecutive candidates where the straight motion in link angles is
 //!    certified clear ([`crate::scene::transition`]). The plan starts at `q0`: the motion from
 //!    `q0` into the first point counts too.
@@ -172,7 +173,12 @@ impl Planner<'_> {
             let lanes = P::new(F([target.x]), F([target.y]));
             let reachable = goal(self.chain, lanes, P::zero()).reachable.get(0);
             let mut solved: Vec<(Vec<f64>, Status)> = Vec::new();
+            let mut poses: Vec<Vec<f64>> = Vec::new();
+            let (mut codes, mut known) = (Vec::new(), Vec::new());
             for (k, seed) in previous.iter().chain(&self.seeds).enumerate() {
+                if poses.len() == CANDIDATES {
+                    break; // full: later seeds' poses would not be kept
+                }
                 if stop() {
                     return None;
                 }
@@ -180,35 +186,37 @@ impl Planner<'_> {
                 self.work.continue_path(false);
                 let (how, chain, work) = (&self.how, self.chain, &mut self.work);
                 // A continuation moves as little as it must (certifiable), where it can.
+                // Kept only if the motion into it certifies: else the sweep's answer may.
                 let tracked = k < previous.len()
                     && reachable
-                    && track(chain, how, seed, target, stop, work, &mut q);
+                    && track(chain, how, seed, target, stop, work, &mut q)
+                    && how
+                        .scene
+                        .is_none_or(|scene| certified(chain, scene, seed, &q, &mut self.certify));
                 let code = if tracked {
                     Status::Solved
                 } else {
                     resolve(chain, how, seed, q0, target, clamp, stop, work, &mut q)
                 };
+                let good = matches!(code, Status::Solved | Status::Clamped);
+                if good && !poses.iter().any(|p| same(p, &q)) {
+                    poses.push(q.clone());
+                    codes.push(code);
+                    known.push(tracked.then_some(k)); // its edge from `k` is certified
+                }
                 solved.push((q, code));
             }
             if solved.iter().all(|(_, code)| *code == Status::Unreachable) {
                 continue;
-            }
-            let mut poses: Vec<Vec<f64>> = Vec::new();
-            let mut codes = Vec::new();
-            for (q, code) in &solved {
-                let good = matches!(code, Status::Solved | Status::Clamped);
-                if good && poses.len() < CANDIDATES && !poses.iter().any(|p| same(p, q)) {
-                    poses.push(q.clone());
-                    codes.push(*code);
-                }
             }
             if poses.is_empty() {
                 // None clear: the least-penetrating pose found from the first seed goes on.
                 let (q, code) = solved.swap_remove(0);
                 poses.push(q);
                 codes.push(code);
+                known.push(None);
             }
-            let (best, parents) = self.connect(&previous, &totals, &poses);
+            let (best, parents) = self.connect(&previous, &totals, &poses, &known);
             let fresh = best.iter().all(|t| !t.is_finite());
             let (best, parents) = if fresh {
                 (vec![0.0; poses.len()], vec![None; poses.len()])
@@ -229,12 +237,14 @@ impl Planner<'_> {
     }
 
     /// Each candidate's least total through a certified edge from `previous` and the one it
-    /// comes from (`inf` and `None` where no edge is certified), certifying lazily.
+    /// comes from (`inf` and `None` where no edge is certified), certifying lazily; `known`
+    /// names, per candidate, an edge already certified (a tracked continuation's).
     fn connect(
         &mut self,
         previous: &[Vec<f64>],
         totals: &[f64],
         poses: &[Vec<f64>],
+        known: &[Option<usize>],
     ) -> (Vec<f64>, Vec<Option<usize>>) {
         let mut best = vec![f64::INFINITY; poses.len()];
         let mut parents = vec![None; poses.len()];
@@ -248,9 +258,10 @@ impl Planner<'_> {
                 .collect();
             order.sort_by(|a, b| a.0.total_cmp(&b.0)); // stable: ties to the earlier candidate
             for (through, i) in order {
-                let clear = self.how.scene.is_none_or(|scene| {
-                    certified(self.chain, scene, &previous[i], pose, &mut self.certify)
-                });
+                let clear = known[j] == Some(i)
+                    || self.how.scene.is_none_or(|scene| {
+                        certified(self.chain, scene, &previous[i], pose, &mut self.certify)
+                    });
                 if clear {
                     (best[j], parents[j]) = (through, Some(i));
                     break;

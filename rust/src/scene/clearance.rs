@@ -1,7 +1,7 @@
 //! How near a pose comes to the scene: the least signed distance over every link and obstacle
 //! and, with self-collision, every pair of links that are not neighbours, and which it is.
 
-use super::distance::{beyond_ball, segment_circle, segment_polygon, segment_segment, Pt};
+use super::distance::{beyond_ball, segment_circle, segment_segment, Pt};
 use super::Scene;
 
 /// What the nearest thing to a pose is.
@@ -56,13 +56,13 @@ pub fn nearest(scene: &Scene, points: &[Pt]) -> Nearest {
             offer(&mut best, d - r, NearestKind::Obstacle, k, i);
         }
         let first = scene.circles.len();
-        for (i, ring) in scene.polygons.iter().enumerate() {
+        for i in 0..scene.polygons.len() {
             if beyond_ball(a, b, scene.balls[i]) - r >= best.distance {
                 continue; // cannot be nearer than the nearest so far (ties keep the first)
             }
             offer(
                 &mut best,
-                segment_polygon(a, b, ring) - r,
+                scene.polygon_distance(i, a, b) - r,
                 NearestKind::Obstacle,
                 k,
                 first + i,

@@ -10,7 +10,7 @@
 use super::depth::deepest_point;
 use super::distance::{
     beyond_ball, contains, edges, length, nearest_on, point_segment, segment_circle,
-    segment_polygon, segment_segment, Pt,
+    segment_segment, Pt,
 };
 use super::Scene;
 
@@ -95,7 +95,7 @@ fn against_obstacle(scene: &Scene, i: usize, a: Pt, b: Pt) -> (f64, Pt, Pt) {
         return (signed, at, unit_or_across(minus(at, centre), a, b));
     }
     let ring = &scene.polygons[i - circles];
-    let signed = segment_polygon(a, b, ring);
+    let signed = scene.polygon_distance(i - circles, a, b);
     if signed < 0.0 || contains(ring, a) {
         // Inside: the deepest point and the way to the boundary nearest it.
         let (at, boundary) = deepest_point(a, b, ring);
@@ -133,7 +133,7 @@ pub(crate) fn contacts(scene: &Scene, points: &[Pt], within: f64, out: &mut Vec<
                 if beyond_ball(a, b, scene.balls[p]) - required >= within {
                     continue; // far: its gap is at least `within`
                 }
-                segment_polygon(a, b, &scene.polygons[p])
+                scene.polygon_distance(p, a, b)
             };
             if signed - required >= within {
                 continue;
@@ -206,8 +206,8 @@ pub(crate) fn gaps(scene: &Scene, points: &[Pt], out: &mut Vec<f64>) {
         for c in &scene.circles {
             out.push(segment_circle(a, b, [c[0], c[1]], c[2]) - required);
         }
-        for ring in &scene.polygons {
-            out.push(segment_polygon(a, b, ring) - required);
+        for p in 0..scene.polygons.len() {
+            out.push(scene.polygon_distance(p, a, b) - required);
         }
     }
     if scene.self_collision {

@@ -99,6 +99,20 @@ pub(crate) fn nearest_on(p: Pt, a: Pt, b: Pt) -> Pt {
 /// module doc), 0 when they touch.
 pub(crate) fn segment_segment(a: Pt, b: Pt, c: Pt, d: Pt) -> f64 {
     let nearest = apart(a, b, c, d);
+    // Segments whose middles are farther apart than their half lengths together cannot meet
+    // (with a rounding's slack): no side tests needed.
+    let half = |p: Pt, q: Pt| 0.5 * length(q[0] - p[0], q[1] - p[1]);
+    let reach = half(a, b) + half(c, d);
+    let middles = length(
+        0.5 * (a[0] + b[0]) - 0.5 * (c[0] + d[0]),
+        0.5 * (a[1] + b[1]) - 0.5 * (c[1] + d[1]),
+    );
+    let size = [a, b, c, d]
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+    if middles > reach + 1e-12 * (reach + size) + f64::MIN_POSITIVE {
+        return nearest;
+    }
     if segments_meet(a, b, c, d) {
         0.0 - nearest // 0.0, not -0.0, when they touch
     } else {
@@ -110,10 +124,35 @@ pub(crate) fn segment_segment(a: Pt, b: Pt, c: Pt, d: Pt) -> f64 {
 /// endpoint-to-segment distances (the nearest points of two disjoint segments include an
 /// endpoint).
 fn apart(a: Pt, b: Pt, c: Pt, d: Pt) -> f64 {
-    point_segment(a, c, d)
-        .min(point_segment(b, c, d))
-        .min(point_segment(c, a, b))
-        .min(point_segment(d, a, b))
+    // The least of the four by their squares, one square root: the same value (the square
+    // root is monotonic and correctly rounded), a third of the time.
+    let offsets = [
+        offset(a, c, d),
+        offset(b, c, d),
+        offset(c, a, b),
+        offset(d, a, b),
+    ];
+    let mut least = offsets[0];
+    for o in &offsets[1..] {
+        if o[0] * o[0] + o[1] * o[1] < least[0] * least[0] + least[1] * least[1] {
+            least = *o;
+        }
+    }
+    length(least[0], least[1])
+}
+
+/// `p` less the point of segment `ab` nearest it (as [`point_segment`] measures it).
+#[inline]
+fn offset(p: Pt, a: Pt, b: Pt) -> Pt {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let (px, py) = (p[0] - a[0], p[1] - a[1]);
+    let length2 = dx * dx + dy * dy;
+    let t = if length2 > 0.0 {
+        ((px * dx + py * dy) / length2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    [px - t * dx, py - t * dy]
 }
 
 /// The signed distance from segment `ab` to the circle of centre `c` and radius `r`.
@@ -154,11 +193,16 @@ pub(crate) fn segment_polygon(a: Pt, b: Pt, ring: &[Pt]) -> f64 {
     if meets {
         0.0 - super::depth::deepest(a, b, ring)
     } else {
-        // No edge meets the segment (just decided): their distances need no second test.
-        edges(ring)
-            .map(|(u, v)| apart(a, b, u, v))
-            .fold(f64::INFINITY, f64::min)
+        outside_polygon(a, b, ring)
     }
+}
+
+/// The distance from segment `ab` to the polygon `ring` that it does not meet: the least of
+/// its distances to the edges (none of which it meets, so no side test is needed).
+pub(crate) fn outside_polygon(a: Pt, b: Pt, ring: &[Pt]) -> f64 {
+    edges(ring)
+        .map(|(u, v)| apart(a, b, u, v))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// A lower bound on the distance from segment `ab` to a polygon inside the ball `(centre,

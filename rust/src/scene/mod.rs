@@ -185,6 +185,17 @@ impl Scene {
         }
     }
 
+    /// The signed distance from segment `ab` to polygon `p`: a segment outside the polygon's
+    /// ball cannot meet it, so its distance skips the exact side tests (the same value).
+    pub(crate) fn polygon_distance(&self, p: usize, a: Pt, b: Pt) -> f64 {
+        let ring = &self.polygons[p];
+        if distance::beyond_ball(a, b, self.balls[p]) > 0.0 {
+            distance::outside_polygon(a, b, ring)
+        } else {
+            distance::segment_polygon(a, b, ring)
+        }
+    }
+
     /// The radius of link `k`.
     pub fn radius(&self, k: usize) -> f64 {
         self.link_radius[if self.link_radius.len() == 1 { 0 } else { k }]

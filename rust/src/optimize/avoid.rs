@@ -2,15 +2,16 @@
 //! end effector held on its target.
 //!
 //! Each step is the least-norm joint step that, to first order, keeps the end effector still
-//! and opens every broken constraint (and every near one the step would close) to a little
-//! past zero ([`PUSH`]): the constraints' gradients are projected onto the null space of the
+//! and opens every constraint short of [`AIM`] (and every near one the step would close) to a
+//! little past zero ([`PUSH`]): the constraints' gradients are projected onto the null space of the
 //! end effector's Jacobian and the `m x m` Gram system of the `m` active rows is solved
 //! (damped, so conflicting rows give their least-squares compromise). The sweep then maps the
 //! step back onto the target (or, within joint limits, the box-clamped Newton of
 //! [`super::feasibility`]), so every pose tried is exact. A backtracking line search on the
-//! total penetration makes every accepted step decrease it; the iteration ends clear, at a
-//! pose no step improves (a local minimum: another start may do better), or after
-//! [`CLEAR_STEPS`].
+//! total shortfall below a small positive gap ([`AIM`]: a pose moved is left a little clear,
+//! so motions to and from it can be certified) makes every accepted step decrease it; the
+//! iteration ends there, at a pose no step improves (a local minimum: another start may do
+//! better), or after [`CLEAR_STEPS`]; the pose is clear if every gap is `>= 0`.
 
 use super::constraints::{columns_of, project};
 use super::feasibility::{newton, Steps};
@@ -32,6 +33,10 @@ const NEAR: f64 = 0.05;
 /// How far past zero a step asks a broken constraint to open (relative to the reach), so the
 /// sweep's second-order correction does not close it again.
 const PUSH: f64 = 0.005;
+/// The gap the iteration keeps going for (relative to the reach): a pose it moves is left a
+/// little clear, not grazing, so the motion to and from it can be certified (see
+/// `scene::transition`). Ending short of it but clear still counts as clear.
+const AIM: f64 = 0.5 * PUSH;
 
 /// The buffers of the steps, allocated once per row.
 pub(super) struct Avoid {
@@ -71,9 +76,14 @@ impl Avoid {
     }
 }
 
-/// The total penetration `sum max(0, -gap)` of the contacts.
-fn penetration(contacts: &[Contact]) -> f64 {
-    contacts.iter().map(|c| (-c.gap).max(0.0)).sum()
+/// The total shortfall `sum max(0, aim - gap)` of the contacts.
+fn penetration(contacts: &[Contact], aim: f64) -> f64 {
+    contacts.iter().map(|c| (aim - c.gap).max(0.0)).sum()
+}
+
+/// Whether every contact keeps its constraint (the others are farther than `near`).
+fn kept(contacts: &[Contact]) -> bool {
+    contacts.iter().all(|c| c.gap >= 0.0)
 }
 
 /// `theta` (exact, within `bounds` if given) moved out of collision along the self-motion.
@@ -90,11 +100,11 @@ pub(super) fn clear(
         return true;
     };
     let reach = problem.chain.reach() * problem.chain.scale();
-    let (near, push) = (NEAR * reach, PUSH * reach);
+    let (near, push, aim) = (NEAR * reach, PUSH * reach, AIM * reach);
     problem.place(theta, scratch);
     problem.user_points(scratch, &mut work.points);
     contacts(scene, &work.points, near, &mut work.contacts);
-    let mut broken = penetration(&work.contacts);
+    let mut broken = penetration(&work.contacts, aim);
     let mut slow = 0;
     for _ in 0..CLEAR_STEPS {
         if broken == 0.0 {
@@ -102,10 +112,11 @@ pub(super) fn clear(
         }
         columns_of(&scratch.points, &mut work.columns);
         let free = |k: usize| bounds.is_none_or(|b| b.side(k, theta[k]) == 0);
-        active_rows(work, push, &free, false);
+        active_rows(work, push, aim, &free, false);
         solve(work);
         // A near constraint the step would close below `push` joins, allowed down to it.
-        if work.contacts.iter().any(|c| c.gap >= 0.0) && active_rows(work, push, &free, true) {
+        let watch = work.contacts.iter().any(|c| c.gap >= aim);
+        if watch && active_rows(work, push, aim, &free, true) {
             solve(work);
         }
         let mut alpha = first_step(&work.step, LARGEST_TURN);
@@ -124,7 +135,7 @@ pub(super) fn clear(
             if within {
                 problem.user_points(scratch, &mut work.trial_points);
                 contacts(scene, &work.trial_points, near, &mut work.contacts);
-                let trial_broken = penetration(&work.contacts);
+                let trial_broken = penetration(&work.contacts, aim);
                 if trial_broken < (1.0 - 1e-4 * alpha) * broken {
                     theta.copy_from_slice(&work.trial);
                     std::mem::swap(&mut work.points, &mut work.trial_points);
@@ -140,18 +151,25 @@ pub(super) fn clear(
             alpha *= 0.5;
         }
         if !accepted || (slow >= 2 && broken > 0.0) {
-            // Back to this pose's points for the caller.
+            // Back to this pose's points and contacts for the caller.
             problem.place(theta, scratch);
-            return broken == 0.0;
+            contacts(scene, &work.points, near, &mut work.contacts);
+            return kept(&work.contacts);
         }
     }
-    broken == 0.0
+    kept(&work.contacts)
 }
 
-/// Fills the active rows from `work.contacts` at the pose of `work.points`: the broken ones, and
-/// with `watch` also the near ones that `work.step` would close below `push`. Whether a row
+/// Fills the active rows from `work.contacts` at the pose of `work.points`: those short of
+/// `aim`, and with `watch` also the near ones that `work.step` would close below `push`. Whether a row
 /// was added by watching.
-fn active_rows(work: &mut Avoid, push: f64, free: &impl Fn(usize) -> bool, watch: bool) -> bool {
+fn active_rows(
+    work: &mut Avoid,
+    push: f64,
+    aim: f64,
+    free: &impl Fn(usize) -> bool,
+    watch: bool,
+) -> bool {
     let n = work.gradient.len();
     work.rows.clear();
     work.rhs.clear();
@@ -164,7 +182,7 @@ fn active_rows(work: &mut Avoid, push: f64, free: &impl Fn(usize) -> bool, watch
             .zip(&work.step)
             .map(|(g, s)| g * s)
             .sum();
-        let joins = if c.gap < 0.0 {
+        let joins = if c.gap < aim {
             true
         } else {
             let closes = watch && c.gap + change < push;

@@ -386,3 +386,28 @@ def test_a_link_radius_of_the_wrong_length_is_refused_naming_it(call, radius):
     with pytest.raises(planarik.InvalidInputError) as raised:
         call(Scene(link_radius=radius))
     assert raised.value.arg == "scene.link_radius"
+
+
+@pytest.mark.parametrize("exponent", [600, -600])
+def test_a_scene_scales_with_its_arm_exactly(exponent):
+    # Found by the redundancy fuzzer: an arm 1e181 long measured against a scene in its own
+    # units squared past the largest double. The core measures in the arm's internal units,
+    # so an arm and scene scaled by 2^k give the unit solution's very angles and its
+    # distances times 2^k, bit for bit.
+    rng = np.random.default_rng(5)
+    scene, poses = scene_with_clear_poses(rng, 6, 4)
+    targets = planarik.forward_kinematics(np.ones(6), poses)[:, -1]
+    factor = 2.0**exponent
+    big = planarik.Scene(
+        circles=np.array(scene.circles) * factor,
+        polygons=[np.array(p) * factor for p in scene.polygons],
+        link_radius=scene.link_radius * factor,
+        clearance=scene.clearance * factor,
+    )
+    unit = planarik.solve_batch(np.ones(6), np.zeros(6), targets, scene=scene)
+    scaled = planarik.solve_batch(np.ones(6) * factor, np.zeros(6), targets * factor, scene=big)
+    assert np.array_equal(unit.link_angles, scaled.link_angles)
+    assert np.array_equal(unit.status, scaled.status)
+    d_unit = planarik.clearance(np.ones(6), unit.link_angles, scene).distance
+    d_big = planarik.clearance(np.ones(6) * factor, unit.link_angles, big).distance
+    assert np.array_equal(d_unit * factor, d_big)

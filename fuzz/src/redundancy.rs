@@ -1,5 +1,5 @@
 //! The `redundancy` target: `solve_batch_into` and `solve_one` with a [`Redundancy`] carrying an
-//! [`Objective`] and [`Limits`] (each possibly absent), on small arms.
+//! [`Objective`], [`Limits`] and a [`Scene`] (each possibly absent), on small arms.
 //!
 //! Properties:
 //! - no panic; `Objective::new` and `Limits::new` refuse exactly the bad weights, rest poses and
@@ -7,7 +7,9 @@
 //!   target under `Raise`, band rows either way);
 //! - statuses match the reach test, with status 3 allowed (only with limits) wherever 0 or 1 is;
 //! - status 0 and 1 rows keep the limits (`Limits::within`, to `LIMIT_TOLERANCE`, of every joint
-//!   angle), status 2 rows are NaN, status 3 rows hold finite angles;
+//!   angle) and, with a [`Scene`] (one input in three), keep clear of it (`nearest`, on the
+//!   model's joint points, to a rounding); status 2 rows are NaN, status 3 and 4 rows hold
+//!   finite angles; status 4 only with a scene;
 //! - every row that is not NaN (status 3 included: "every pose comes out of the sweep") is
 //!   exact: the end effector on the target or its projection, and `solve_one`'s joint points
 //!   keep every link's length;
@@ -20,7 +22,8 @@ use crate::{
     Reach, Reader,
 };
 use planarik::{
-    solve_batch_into, solve_one, ArrayRef, Limits, Objective, Redundancy, Unreachable, Wrt,
+    nearest, solve_batch_into, solve_one, ArrayRef, Limits, Objective, Redundancy, Scene,
+    Unreachable, Wrt,
 };
 use std::f64::consts::{PI, TAU};
 
@@ -135,11 +138,16 @@ pub fn run(data: &[u8]) {
         };
         Some(limits)
     };
+    let scenes = scene_of(&mut r, &model);
+    let (scene, checked_scene) = match &scenes {
+        Some((user, scaled)) => (Some(user), Some(scaled)),
+        None => (None, None),
+    };
     let how = Redundancy {
         objective: objective.as_ref(),
         limits: limits.as_ref(),
         starts: 1 + r.below(3),
-        scene: None,
+        scene,
     };
 
     let rows = r.below(6) + 1;
@@ -219,18 +227,20 @@ pub fn run(data: &[u8]) {
         let t = target_of(i);
         let what = format!(
             "row {i} ({policy:?}, lengths {}, seed {}, target {t:?}, objective {:?}, limits \
-             {:?}, starts {})",
+             {:?}, starts {}, scene {:?})",
             lengths,
             crate::show(seed_of(i)),
             objective,
             limits,
-            how.starts
+            how.starts,
+            scene
         );
         if let (Some(q), Some(status)) = (&q, &status) {
             check_row(
                 &what,
                 &model,
                 limits.as_ref(),
+                checked_scene,
                 &q[i * n..(i + 1) * n],
                 t,
                 status[i],
@@ -261,6 +271,7 @@ pub fn run(data: &[u8]) {
                     &format!("{what}, solve_one"),
                     &model,
                     limits.as_ref(),
+                    checked_scene,
                     &single.link_angles,
                     t,
                     code,
@@ -298,18 +309,20 @@ fn check_row(
     what: &str,
     model: &Model,
     limits: Option<&Limits>,
+    scene: Option<&Scene>,
     q: &[f64],
     t: [f64; 2],
     status: u8,
     reach: Reach,
     policy: Unreachable,
 ) {
-    // Status 3 (no pose within the limits) only with limits, and for a target outside the
-    // workspace only where it would be clamped.
-    let three = limits.is_some()
-        && status == 3
-        && (reach != Reach::Outside || policy == Unreachable::Clamp);
-    let ok = crate::status_fits(status, reach, policy) || three;
+    // Status 3 (no pose within the limits) only with limits, status 4 (none clear of the
+    // scene) only with a scene, and for a target outside the workspace only where it would be
+    // clamped.
+    let solvable = reach != Reach::Outside || policy == Unreachable::Clamp;
+    let three = limits.is_some() && status == 3 && solvable;
+    let four = scene.is_some() && status == 4 && solvable;
+    let ok = crate::status_fits(status, reach, policy) || three || four;
     assert!(
         ok,
         "{what}: status {status}, the reach test says {reach:?}; target {t:?}"
@@ -322,6 +335,17 @@ fn check_row(
         q.iter().all(|v| v.is_finite()),
         "{what}: status {status} with non-finite angles {q:?}"
     );
+    if let (Some(scene), true) = (scene, status < 2) {
+        // Clear, measured on the model's joint points in its scaled units (its own roundings:
+        // a little slack).
+        let points = model.fk(q);
+        let gap = nearest(scene, &points).distance - scene.clearance;
+        let slack = 64.0 * crate::EPS * model.outer;
+        assert!(
+            gap >= -slack,
+            "{what}: status {status} but the pose is {gap} from the scene"
+        );
+    }
     if let (Some(limits), true) = (limits, status != 3) {
         for k in 0..model.n {
             let theta = if k == 0 { q[0] } else { q[k] - q[k - 1] };
@@ -333,10 +357,10 @@ fn check_row(
             );
         }
     }
-    // Status 3 keeps the end effector on the target (or its projection) too.
+    // Status 3 and 4 keep the end effector on the target (or its projection) too.
     let clamped = match status {
         1 => true,
-        3 => match reach {
+        3 | 4 => match reach {
             Reach::Inside => false,
             Reach::Outside => true,
             Reach::Either => return, // solved or clamped: not known
@@ -344,4 +368,60 @@ fn check_row(
         _ => false,
     };
     check_end_effector(what, model, q, t, if clamped { 1 } else { 0 });
+}
+
+/// A scene one time in three: up to 3 circles and 2 polygons (triangles and quads, some not
+/// simple: those scenes are refused, and the input runs without one) about the arm's reach, a
+/// small link radius and clearance, self-collision or not. In the user's units (for the core)
+/// and in the model's scaled ones (for the checks), the same shapes.
+fn scene_of(r: &mut Reader, model: &Model) -> Option<(Scene, Scene)> {
+    if !r.byte().is_multiple_of(3) {
+        return None;
+    }
+    let size = model.outer;
+    let point = |r: &mut Reader| [r.range(-size, size), r.range(-size, size)];
+    let circles: Vec<[f64; 3]> = (0..r.below(4))
+        .map(|_| {
+            let [x, y] = point(r);
+            [x, y, r.range(0.0, 0.2) * size]
+        })
+        .collect();
+    let polygons: Vec<Vec<[f64; 2]>> = (0..r.below(3))
+        .map(|_| {
+            let [cx, cy] = point(r);
+            let k = 3 + r.below(2);
+            (0..k)
+                .map(|_| {
+                    [
+                        cx + r.range(-0.2, 0.2) * size,
+                        cy + r.range(-0.2, 0.2) * size,
+                    ]
+                })
+                .collect()
+        })
+        .collect();
+    let radius = r.pick(&[0.0, 0.01, 0.05]) * size;
+    let clearance = r.pick(&[0.0, 0.01]) * size;
+    let self_collision = r.byte().is_multiple_of(2);
+    let scaled = Scene::new(
+        circles.clone(),
+        polygons.clone(),
+        vec![radius],
+        clearance,
+        self_collision,
+    )
+    .ok()?;
+    let up = |v: f64| model.up(v);
+    let user = Scene::new(
+        circles.iter().map(|c| c.map(up)).collect(),
+        polygons
+            .iter()
+            .map(|ring| ring.iter().map(|p| p.map(up)).collect())
+            .collect(),
+        vec![up(radius)],
+        up(clearance),
+        self_collision,
+    )
+    .ok()?;
+    Some((user, scaled))
 }

@@ -31,9 +31,9 @@ mod python;
 
 pub use api::{
     clearance_into, forward_kinematics_into, jacobian_into, joint_points, limit_violations_into,
-    manipulability_into, path_shape, plan_batch_into, plan_path_into, plan_shape, pose_count,
-    solve_batch_into, solve_one, solve_one_until, solve_rows, transitions_into, wrap_into,
-    ClearanceOut, PlanOut, Redundancy, Single,
+    manipulability_into, nearest_pose, path_shape, plan_batch_into, plan_path_into, plan_shape,
+    pose_count, solve_batch_into, solve_one, solve_one_until, solve_rows, transitions_into,
+    wrap_into, ClearanceOut, PlanOut, Redundancy, Single,
 };
 pub use chain::{Chain, Vec2};
 pub use dispatch::SimdPath;

@@ -26,6 +26,17 @@ pub struct ClearanceOut<'a> {
     pub other: &'a mut [i64],
 }
 
+/// The nearest obstacle or link pair of one pose, link angles `q` `(n,)`, in `scene` (the
+/// user's units; measured in the chain's, see [`clearance_into`]).
+pub fn nearest_pose(chain: &Chain, q: &[f64], scene: &Scene) -> crate::scene::Nearest {
+    let mut lanes = vec![P::<1>::zero(); chain.n() + 1];
+    joint_points_of(chain, q, &mut lanes);
+    let points: Vec<[f64; 2]> = lanes.iter().map(|p| [p.x.0[0], p.y.0[0]]).collect();
+    let mut found = nearest(&scene.scaled(1.0 / chain.scale()), &points);
+    found.distance *= chain.scale();
+    found
+}
+
 /// The nearest obstacle or link pair of each pose of `q` `(..., n)` (link angles) in `scene`.
 pub fn clearance_into(
     chain: &Chain,
@@ -53,6 +64,9 @@ pub fn clearance_into(
     );
     let cost = 1 + (obstacles + n) / 4; // a pose's distances, in link-solves (roughly)
     let scale = chain.scale();
+    // Measured in the chain's internal units (points of order 1: no square overflows), the
+    // distance scaled back (exact: the scale is a power of 2).
+    let inside = scene.scaled(1.0 / scale);
     for_each_block(
         run.threads,
         run.interrupted,
@@ -65,10 +79,10 @@ pub fn clearance_into(
                 let b = first + row;
                 joint_points_of(chain, &q.data[b * n..(b + 1) * n], &mut lanes);
                 for (point, lane) in points.iter_mut().zip(&lanes) {
-                    *point = [lane.x.0[0] * scale, lane.y.0[0] * scale]; // scale: a power of 2
+                    *point = [lane.x.0[0], lane.y.0[0]];
                 }
-                let found = nearest(scene, &points);
-                *d = found.distance;
+                let found = nearest(&inside, &points);
+                *d = found.distance * scale;
                 let (k, l, o) = match found.kind {
                     Some(what) => (what as i64, found.link as i64, found.other as i64),
                     None => (-1, -1, -1),

@@ -26,7 +26,7 @@ mod poses;
 mod transitions;
 use crate::parallel::Rows;
 use crate::policy::{Seeding, Unreachable};
-pub use clearance::{clearance_into, ClearanceOut};
+pub use clearance::{clearance_into, nearest_pose, ClearanceOut};
 pub use transitions::transitions_into;
 
 /// Solves `target` `(2,)` from link angles `seed` `(n,)`: the kernel one row wide, the same
@@ -69,6 +69,8 @@ pub fn solve_one_until(
     }
     let internal = engine::internal(chain, user_target);
     let clamp = policy == Unreachable::Clamp;
+    let mut store = None;
+    let how = &in_chain_units(chain, how, &mut store);
     if !how.active() {
         return Ok(crate::kernel::single(chain, seed.data, internal, clamp));
     }
@@ -146,6 +148,8 @@ pub fn solve_batch_into(
     if policy == Unreachable::Raise {
         refuse_unreachable(chain, "targets", targets.data, |row| vec![row])?;
     }
+    let mut store = None;
+    let how = &in_chain_units(chain, how, &mut store);
     let job = Independent {
         chain,
         seeds,
@@ -226,6 +230,8 @@ pub fn plan_batch_into(
     }
     let clamp = policy == Unreachable::Clamp;
     let (q0, paths) = (layout.q0, layout.paths);
+    let mut store = None;
+    let how = &in_chain_units(chain, how, &mut store);
     match seeding {
         // Every point is independent: parallel over all points of all paths.
         Seeding::Initial => {
@@ -324,6 +330,21 @@ pub fn path_shape(chain: &Chain, q0: ArrayRef<'_>, path: ArrayRef<'_>) -> Result
     match path.shape {
         [m, 2] => Ok(*m),
         _ => Err(shape_error("path", "(M, 2)", path.shape)),
+    }
+}
+
+/// `how` with its scene (if any) in the chain's internal units, kept in `store`: the optimiser
+/// measures the internal joint points, of order 1, against it (a scene in the user's units
+/// next to an arm 1e180 long would square past the largest double).
+fn in_chain_units<'s>(
+    chain: &Chain,
+    how: &Redundancy<'s>,
+    store: &'s mut Option<crate::scene::Scene>,
+) -> Redundancy<'s> {
+    *store = how.scene.map(|scene| scene.scaled(1.0 / chain.scale()));
+    Redundancy {
+        scene: store.as_ref(),
+        ..*how
     }
 }
 

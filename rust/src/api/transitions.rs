@@ -53,6 +53,7 @@ pub fn transitions_into(
         return Ok(());
     }
     let cost = points * (1 + (scene.circles.len() + scene.polygons.len() + n) / 2);
+    let scene = &scene.scaled(1.0 / chain.scale()); // the chain's units, as the certifier's
     for_each_block(
         run.threads,
         run.interrupted,

@@ -52,7 +52,7 @@ pub(super) struct Avoid {
     step: Vec<f64>,
     trial: Vec<f64>,
     none_held: Vec<bool>,
-    /// Joint points in the user's units (the scene's) of the pose and of a trial.
+    /// Joint points (the scene's units: the chain's internal ones) of the pose and a trial.
     points: Vec<Pt>,
     trial_points: Vec<Pt>,
 }
@@ -99,10 +99,10 @@ pub(super) fn clear(
     let Some(scene) = problem.scene else {
         return true;
     };
-    let reach = problem.chain.reach() * problem.chain.scale();
+    let reach = problem.chain.reach(); // internal units, as the scene's
     let (near, push, aim) = (NEAR * reach, PUSH * reach, AIM * reach);
     problem.place(theta, scratch);
-    problem.user_points(scratch, &mut work.points);
+    problem.scene_points(scratch, &mut work.points);
     contacts(scene, &work.points, near, &mut work.contacts);
     let mut broken = penetration(&work.contacts, aim);
     let mut slow = 0;
@@ -133,7 +133,7 @@ pub(super) fn clear(
                 }
             };
             if within {
-                problem.user_points(scratch, &mut work.trial_points);
+                problem.scene_points(scratch, &mut work.trial_points);
                 contacts(scene, &work.trial_points, near, &mut work.contacts);
                 let trial_broken = penetration(&work.contacts, aim);
                 if trial_broken < (1.0 - 1e-4 * alpha) * broken {
@@ -314,7 +314,7 @@ pub(super) fn pivots(
         return;
     };
     problem.place(theta, scratch);
-    problem.user_points(scratch, &mut work.points);
+    problem.scene_points(scratch, &mut work.points);
     contacts(scene, &work.points, 0.0, &mut work.contacts);
     let deepest = work
         .contacts

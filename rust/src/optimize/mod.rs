@@ -51,7 +51,8 @@ pub struct Redundancy<'a> {
     /// still help.
     pub starts: usize,
     /// Obstacles and self-collision, hard: a pose that keeps clear of them (within the limits)
-    /// beats one that does not; none found is [`Status::Collision`].
+    /// beats one that does not; none found is [`Status::Collision`]. In the user's units at
+    /// the entry points, which hand the optimiser the chain's internal ones.
     pub scene: Option<&'a Scene>,
 }
 
@@ -391,11 +392,11 @@ pub(crate) fn resolve(
     }
 }
 
-/// Whether the scene holds the base or the end effector's point `target` (internal units)
+/// Whether the scene (internal units) holds the base or the end effector's point `target`
 /// closer than its link's radius and the clearance: then every pose collides.
 fn hopeless(chain: &Chain, scene: &Scene, target: Vec2) -> bool {
     let n = chain.n();
-    let end = [target.x * chain.scale(), target.y * chain.scale()];
+    let end = [target.x, target.y];
     point_gap(scene, [0.0, 0.0], scene.radius(0)) < 0.0
         || point_gap(scene, end, scene.radius(n - 1)) < 0.0
 }

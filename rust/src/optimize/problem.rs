@@ -27,7 +27,7 @@ pub(super) fn xy(p: P<1>) -> Vec2 {
 pub(super) struct Problem<'a> {
     pub chain: &'a Chain,
     pub limits: Option<&'a Limits>,
-    /// The obstacles to keep clear of (user units), if any.
+    /// The obstacles to keep clear of (in the chain's internal units), if any.
     pub scene: Option<&'a Scene>,
     /// The point the end effector stays on (internal units).
     pub target: Vec2,
@@ -97,12 +97,11 @@ impl Problem<'_> {
         }
     }
 
-    /// The joint points of `scratch.points` in the user's units, the scene's, into `out`
-    /// (exact: the chain's scale is a power of 2).
-    pub fn user_points(&self, scratch: &Scratch, out: &mut [Pt]) {
-        let scale = self.chain.scale();
+    /// The joint points of `scratch.points` as the scene's points, into `out` (both in the
+    /// chain's internal units).
+    pub fn scene_points(&self, scratch: &Scratch, out: &mut [Pt]) {
         for (slot, p) in out.iter_mut().zip(&scratch.points) {
-            *slot = [p.x.0[0] * scale, p.y.0[0] * scale];
+            *slot = [p.x.0[0], p.y.0[0]];
         }
     }
 
@@ -113,7 +112,7 @@ impl Problem<'_> {
             return f64::INFINITY;
         };
         let mut user = std::mem::take(&mut scratch.user);
-        self.user_points(scratch, &mut user);
+        self.scene_points(scratch, &mut user);
         let gap = nearest(scene, &user).distance - scene.clearance;
         scratch.user = user;
         gap

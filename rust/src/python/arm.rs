@@ -14,7 +14,7 @@ use crate::layout::{check_lengths_shape, shape_error};
 use crate::limits::Limits;
 use crate::objective::Objective;
 use crate::policy::{self, Seeding, Unreachable};
-use crate::scene::{nearest, NearestKind, Scene};
+use crate::scene::{NearestKind, Scene};
 use crate::{Chain, Error};
 use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -204,7 +204,7 @@ impl Arm {
             }
         }
         if let (Status::Collision, Some(scene)) = (single.status, options.scene) {
-            return Err(collision(scene, &single.joint_points).into());
+            return Err(collision(&self.chain, scene, &single.link_angles).into());
         }
         let n = self.chain.n();
         Ok((
@@ -443,11 +443,10 @@ impl Arm {
     }
 }
 
-/// What the least-penetrating pose with joint points `flat` (`(n + 1) x 2`, user units) comes
-/// nearest, as the error a single solve raises.
-fn collision(scene: &Scene, flat: &[f64]) -> Error {
-    let points: Vec<[f64; 2]> = flat.chunks_exact(2).map(|p| [p[0], p[1]]).collect();
-    let found = nearest(scene, &points);
+/// What the least-penetrating pose, link angles `q`, comes nearest, as the error a single
+/// solve raises.
+fn collision(chain: &Chain, scene: &Scene, q: &[f64]) -> Error {
+    let found = api::nearest_pose(chain, q, scene);
     Error::Collision {
         link: found.link,
         to_link: found.kind == Some(NearestKind::Link),

@@ -196,6 +196,29 @@ impl Scene {
         }
     }
 
+    /// The scene with every length multiplied by `factor`, a power of 2 (exact, but for
+    /// lengths that leave the range of doubles): a chain's scene in its internal units, where
+    /// the chain's points are of order 1 and no square overflows.
+    pub(crate) fn scaled(&self, factor: f64) -> Scene {
+        let polygons: Vec<Vec<Pt>> = self
+            .polygons
+            .iter()
+            .map(|ring| {
+                ring.iter()
+                    .map(|p| [p[0] * factor, p[1] * factor])
+                    .collect()
+            })
+            .collect();
+        Scene {
+            circles: self.circles.iter().map(|c| c.map(|v| v * factor)).collect(),
+            balls: polygons.iter().map(|ring| ball(ring)).collect(),
+            polygons,
+            link_radius: self.link_radius.iter().map(|r| r * factor).collect(),
+            clearance: self.clearance * factor,
+            self_collision: self.self_collision,
+        }
+    }
+
     /// The radius of link `k`.
     pub fn radius(&self, k: usize) -> f64 {
         self.link_radius[if self.link_radius.len() == 1 { 0 } else { k }]

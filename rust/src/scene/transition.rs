@@ -40,9 +40,8 @@ impl Certify {
     /// Every constraint's gap at link angles `q`, in [`gaps`]' order.
     fn gaps_at(&mut self, chain: &Chain, scene: &Scene, q: &[f64]) -> Vec<f64> {
         joint_points_of(chain, q, &mut self.lanes);
-        let scale = chain.scale(); // a power of 2: exact
         for (slot, p) in self.points.iter_mut().zip(&self.lanes) {
-            *slot = [p.x.0[0] * scale, p.y.0[0] * scale];
+            *slot = [p.x.0[0], p.y.0[0]];
         }
         let mut out = Vec::new();
         gaps(scene, &self.points, &mut out);
@@ -51,7 +50,7 @@ impl Certify {
 }
 
 /// Whether the straight motion in link angles from `from` to `to` is certified clear of
-/// `scene` (the user's units; `chain` the arm).
+/// `scene` (in the internal units of `chain`, the arm: see [`Scene::scaled`]).
 pub(crate) fn certified(
     chain: &Chain,
     scene: &Scene,
@@ -82,14 +81,13 @@ fn halves(
     }
     let n = chain.n();
     let lengths = chain.lengths();
-    let scale = chain.scale();
-    // How far each link's points may travel: its own turn (l_k |dq_k|), in the user's units.
+    // How far each link's points may travel: its own turn (l_k |dq_k|), internal units.
     let turn: Vec<f64> = (0..n)
-        .map(|k| lengths[k] * scale * wrap(b[k] - a[k]).abs())
+        .map(|k| lengths[k] * wrap(b[k] - a[k]).abs())
         .collect();
     let bounds = motion_bounds(scene, &turn);
     // Rounding slack: the gaps and bounds are each a few roundings of lengths up to the reach.
-    let slack = 1e-12 * chain.reach() * scale;
+    let slack = 1e-12 * chain.reach();
     if ga
         .iter()
         .zip(gb)

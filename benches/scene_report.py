@@ -76,6 +76,7 @@ GOALS = {
     "path cost, graph": ("<= 20x", lambda ratio: ratio <= 20),
     "path cost, previous": ("-", lambda ratio: True),
     "crossing poses, scene": ("= 0", lambda count: count == 0),
+    "drift, objective": ("< 1e-6 rad", lambda drift: drift < 1e-6),
 }
 #: A certified transition is sampled at this many points to try to refute it.
 REFUTE_SAMPLES = 32
@@ -352,6 +353,19 @@ def table_self_collision(goals):
     measured = f"{crossing} of {len(looped)} ({status4} status 4, "
     measured += f"{np.mean(plan.transition_clear[0]):.1%} moves certified)"
     check(goals, "with scene=Scene(): crossing poses", measured, "crossing poses, scene", crossing)
+    # With an objective breaking the self-motion's ties, the loops come back (drift).
+    arm, m = planarik.PlanarArm(lengths), len(looped) // 5 + 1
+    for measure in ("link", "joint"):
+        objective = planarik.Objective(measure)
+        plan = arm.plan(q0, looped, "previous", objective=objective, scene=SELF)
+        theta = plan.joint_angles
+        ends = theta[(m - 1) * np.arange(1, 6)]
+        drift = float(np.max(np.abs(planarik.wrap(ends - theta[0]))))
+        crossing = int(
+            np.count_nonzero(planarik.clearance(lengths, plan.link_angles, SELF).distance < 0)
+        )
+        measured = f"{drift:.2e} rad after 5 loops, {crossing} crossing poses"
+        check(goals, f"with Objective({measure!r}): drift", measured, "drift, objective", drift)
 
 
 def main(argv=None) -> int:

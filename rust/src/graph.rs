@@ -37,7 +37,8 @@ use crate::lanes::{F, P};
 use crate::limits::wrap;
 use crate::optimize::{extra_start, resolve, track, Redundancy, Workspace};
 use crate::parallel::Stop;
-use crate::scene::transition::{certified, Certify};
+use crate::scene::transition::{certified_between, Certify};
+use std::rc::Rc;
 
 /// Candidate poses kept per path point at most.
 pub(crate) const CANDIDATES: usize = 4;
@@ -79,6 +80,7 @@ impl crate::engine::Job<PathsOut<'_>> for GraphPaths<'_> {
             seeds: seeds(&self.how, n),
             work: Workspace::new(n),
             certify: Certify::new(n),
+            gaps: Vec::new(),
         };
         for p in 0..status.data.len() / points.max(1) {
             let b = first + p;
@@ -153,6 +155,28 @@ struct Planner<'a> {
     seeds: Vec<Vec<f64>>,
     work: Workspace,
     certify: Certify,
+    /// The gaps of the poses met lately (each measured once), by pose: see [`gaps_of`].
+    gaps: Vec<(Vec<f64>, Rc<Vec<f64>>)>,
+}
+
+/// The gaps of `pose`, from `cache` or measured into it; the cache keeps the last 32 poses
+/// (two layers' worth of candidates and tries).
+fn gaps_of(
+    cache: &mut Vec<(Vec<f64>, Rc<Vec<f64>>)>,
+    certify: &mut Certify,
+    chain: &Chain,
+    scene: &crate::scene::Scene,
+    pose: &[f64],
+) -> Rc<Vec<f64>> {
+    if let Some((_, gaps)) = cache.iter().find(|(p, _)| p.as_slice() == pose) {
+        return gaps.clone();
+    }
+    let gaps = Rc::new(certify.gaps_at(chain, scene, pose));
+    if cache.len() == 32 {
+        cache.remove(0);
+    }
+    cache.push((pose.to_vec(), gaps.clone()));
+    gaps
 }
 
 impl Planner<'_> {
@@ -190,9 +214,12 @@ impl Planner<'_> {
                 let tracked = k < previous.len()
                     && reachable
                     && track(chain, how, seed, target, stop, work, &mut q)
-                    && how
-                        .scene
-                        .is_none_or(|scene| certified(chain, scene, seed, &q, &mut self.certify));
+                    && how.scene.is_none_or(|scene| {
+                        let certify = &mut self.certify;
+                        let ga = gaps_of(&mut self.gaps, certify, chain, scene, seed);
+                        let gb = gaps_of(&mut self.gaps, certify, chain, scene, &q);
+                        certified_between(chain, scene, (seed, &ga), (&q, &gb), certify)
+                    });
                 let code = if tracked {
                     Status::Solved
                 } else {
@@ -260,7 +287,11 @@ impl Planner<'_> {
             for (through, i) in order {
                 let clear = known[j] == Some(i)
                     || self.how.scene.is_none_or(|scene| {
-                        certified(self.chain, scene, &previous[i], pose, &mut self.certify)
+                        let (chain, certify) = (self.chain, &mut self.certify);
+                        let from = &previous[i];
+                        let ga = gaps_of(&mut self.gaps, certify, chain, scene, from);
+                        let gb = gaps_of(&mut self.gaps, certify, chain, scene, pose);
+                        certified_between(chain, scene, (from, &ga), (pose, &gb), certify)
                     });
                 if clear {
                     (best[j], parents[j]) = (through, Some(i));

@@ -38,7 +38,7 @@ impl Certify {
     }
 
     /// Every constraint's gap at link angles `q`, in [`gaps`]' order.
-    fn gaps_at(&mut self, chain: &Chain, scene: &Scene, q: &[f64]) -> Vec<f64> {
+    pub(crate) fn gaps_at(&mut self, chain: &Chain, scene: &Scene, q: &[f64]) -> Vec<f64> {
         joint_points_of(chain, q, &mut self.lanes);
         for (slot, p) in self.points.iter_mut().zip(&self.lanes) {
             *slot = [p.x.0[0], p.y.0[0]];
@@ -62,7 +62,19 @@ pub(crate) fn certified(
         work.gaps_at(chain, scene, from),
         work.gaps_at(chain, scene, to),
     );
-    halves(chain, scene, from, &ga, to, &gb, DEPTH, work)
+    certified_between(chain, scene, (from, &ga), (to, &gb), work)
+}
+
+/// [`certified`] with the ends' gaps known ([`Certify::gaps_at`]): a planner that tries many
+/// motions between the same poses measures each pose once.
+pub(crate) fn certified_between(
+    chain: &Chain,
+    scene: &Scene,
+    (from, ga): (&[f64], &[f64]),
+    (to, gb): (&[f64], &[f64]),
+    work: &mut Certify,
+) -> bool {
+    halves(chain, scene, from, ga, to, gb, DEPTH, work)
 }
 
 #[allow(clippy::too_many_arguments)] // two poses with their gaps, the depth left, buffers

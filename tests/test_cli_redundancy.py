@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from markdown_table import table
 from PIL import Image
 
 from planarik.cli import main
@@ -22,17 +23,6 @@ LINE = [*PAPER, "--slope", "-1", "--target-x", "3"]
 LIMITS_45 = "--limits-deg=-inf:inf,-45:45,-45:45,-45:45,-45:45"
 LIMITS_45_RAD = np.radians([[-np.inf, np.inf]] + [[-45, 45]] * 4)
 PAPER_MAX = 0.5 * float(np.sum(LENGTHS**2))  # 23.75
-
-
-def _table(out):
-    """``{metric: [cells]}`` and the column names of the markdown table in ``out``."""
-    lines = [line for line in out.splitlines() if line.startswith("|")]
-    columns = [c.strip() for c in lines[0].split("|")[2:-1]]
-    rows = {}
-    for line in lines[2:]:
-        cells = [c.strip() for c in line.split("|")[1:-1]]
-        rows[cells[0]] = cells[1:]
-    return columns, rows
 
 
 def _error_line(capsys):
@@ -57,7 +47,7 @@ def numpy_violation(q, limits):
 
 def test_objective_adds_the_optimised_columns_at_the_closed_form_maximum(capsys):
     assert main([*LINE, "--objective", "manipulability"]) == 0
-    columns, rows = _table(capsys.readouterr().out)
+    columns, rows = table(capsys.readouterr().out)
     assert columns == ["initial", "previous", "initial+link", "previous+link"]
     assert rows["manipulability at end (link)"][2:] == [f"{PAPER_MAX:.4f}"] * 2
     # The plain columns are the paper's sweep: the end is 23.0487 / 21.2872 (< the maximum).
@@ -68,7 +58,7 @@ def test_objective_adds_the_optimised_columns_at_the_closed_form_maximum(capsys)
 
 def test_joint_objective_with_one_seeding(capsys):
     assert main([*LINE, "--objective", "joint-manipulability", "--seeding", "previous"]) == 0
-    columns, rows = _table(capsys.readouterr().out)
+    columns, rows = table(capsys.readouterr().out)
     assert columns == ["previous", "previous+joint"]
     plain, best = (float(v) for v in rows["manipulability mean (joint)"])
     assert best > plain
@@ -78,7 +68,7 @@ def test_joint_objective_with_one_seeding(capsys):
 def test_limits_alone_keep_the_limits_and_the_plain_columns_break_them(tmp_path, capsys, objective):
     out = tmp_path / "plan.npz"
     assert main([*LINE, LIMITS_45, *objective, "--out", str(out)]) == 0
-    columns, rows = _table(capsys.readouterr().out)
+    columns, rows = table(capsys.readouterr().out)
     assert columns == ["initial", "previous", "initial+limits", "previous+limits"]
     with np.load(out) as data:
         np.testing.assert_array_equal(data["limits"], LIMITS_45_RAD)
@@ -114,7 +104,7 @@ def test_an_arc_across_180_degrees_is_accepted(tmp_path, capsys):
     out = tmp_path / "plan.npz"
     argv = [*LINE, "--limits-deg=120:220,-inf:-40,-60:60,-60:60,-60:60", "--out", str(out)]
     assert main([*argv, "--objective", "manipulability"]) == 0
-    _, rows = _table(capsys.readouterr().out)
+    _, rows = table(capsys.readouterr().out)
     assert rows["points breaking a joint limit"][2:] == ["0", "0"]
     with np.load(out) as data:
         np.testing.assert_allclose(data["limits"][0], np.radians([120, 220]))
@@ -127,7 +117,7 @@ def test_no_pose_within_the_limits_is_counted_as_status_3(tmp_path, capsys):
     out = tmp_path / "plan.csv"
     argv = [*LINE, "--limits-deg=-inf:inf,-5:5,-5:5,-5:5,-5:5", "--seeding", "initial"]
     assert main([*argv, "--out", str(out)]) == 0
-    columns, rows = _table(capsys.readouterr().out)
+    columns, rows = table(capsys.readouterr().out)
     assert columns == ["initial", "initial+limits"]
     assert rows["points with no pose within the limits (status 3)"] == ["0", "11"]
     assert rows["points solved / clamped / unreachable"] == ["11 / 0 / 0", "0 / 0 / 0"]
@@ -138,7 +128,7 @@ def test_no_pose_within_the_limits_is_counted_as_status_3(tmp_path, capsys):
 def test_closed_path_drift_is_zero_for_optimised_initial(capsys):
     argv = [*PAPER, "--circle=-0.1611,9.9051,2", "--steps", "24", "--loops", "2"]
     assert main([*argv, "--objective", "manipulability"]) == 0
-    columns, rows = _table(capsys.readouterr().out)
+    columns, rows = table(capsys.readouterr().out)
     assert columns == ["initial", "previous", "initial+link", "previous+link"]
     assert rows["joint drift after 2 loops (rad)"][2] == "0"
 
@@ -215,7 +205,7 @@ def test_an_unknown_objective_is_an_argument_error(capsys):
 
 def test_the_plain_table_is_unchanged_without_the_new_flags(capsys):
     assert main(LINE) == 0
-    columns, rows = _table(capsys.readouterr().out)
+    columns, rows = table(capsys.readouterr().out)
     assert columns == ["initial", "previous"]
     assert "joint step from q0 to the first point (rad)" not in rows
     assert "points breaking a joint limit" not in rows

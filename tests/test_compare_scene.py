@@ -11,6 +11,7 @@ import mpmath
 import numpy as np
 import pytest
 from exact_segments import scene_distance
+from markdown_table import table
 
 import planarik
 from planarik.cli import main
@@ -29,16 +30,6 @@ SCENE = planarik.Scene(
 )
 PAPER = ["plan", "--lengths", "4,3.5,3,2.5,2", "--q0-deg", "150,90,80,60,40"]
 LINE = [*PAPER, "--slope", "-1", "--target-x", "3", "--steps", "40"]
-
-
-def table(out):
-    lines = [line for line in out.splitlines() if line.startswith("|")]
-    columns = [c.strip() for c in lines[0].split("|")[2:-1]]
-    rows = {}
-    for line in lines[2:]:
-        cells = [c.strip() for c in line.split("|")[1:-1]]
-        rows[cells[0]] = cells[1:]
-    return columns, rows
 
 
 def test_the_plain_sweep_collides_on_this_path():

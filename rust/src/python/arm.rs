@@ -3,76 +3,18 @@
 //! new numpy arrays. Every option is a keyword; every check is the core's.
 
 use super::convert::{
-    borrow, count, detached, entries, slice_mut, text, threads, to_numpy, writer, zeros, F64Array,
-    Out,
+    borrow, detached, entries, slice_mut, text, threads, to_numpy, writer, zeros, F64Array, Out,
 };
-use super::objective::PyObjective;
-use super::scene::PyScene;
+use super::options::{Frozen, Options};
 use crate::api::{self, PlanOut, Redundancy};
 use crate::kernel::{Status, Wrt};
 use crate::layout::{check_lengths_shape, shape_error};
 use crate::limits::Limits;
-use crate::objective::Objective;
-use crate::policy::{self, Seeding, Unreachable};
+use crate::policy::Seeding;
 use crate::scene::{NearestKind, Scene};
 use crate::{Chain, Error};
 use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-
-/// The options every solving method takes: how to treat an unreachable target, the objective,
-/// the starts, the scene, and the threads.
-struct Options<'o> {
-    policy: Unreachable,
-    objective: Option<&'o Objective>,
-    starts: usize,
-    scene: Option<&'o Scene>,
-    threads: Option<usize>,
-}
-
-/// An optional frozen value argument: None or a `T` (`allowed` names it in the refusal).
-fn frozen_of<'o, T: pyo3::PyClass>(
-    value: Option<&'o Bound<'_, PyAny>>,
-    arg: &'static str,
-    allowed: &'static str,
-) -> PyResult<Option<PyRef<'o, T>>> {
-    let Some(value) = value.filter(|v| !v.is_none()) else {
-        return Ok(None);
-    };
-    let cast = value.cast::<T>().map_err(|_| Error::BadOption {
-        arg,
-        allowed,
-        got: value
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default(),
-    })?;
-    Ok(Some(cast.borrow()))
-}
-
-/// The objective argument: None or a `planarik.Objective` (checked against the arm's links).
-fn objective_of<'o>(
-    value: Option<&'o Bound<'_, PyAny>>,
-    n: usize,
-) -> PyResult<Option<PyRef<'o, PyObjective>>> {
-    let objective = frozen_of::<PyObjective>(value, "objective", "a planarik.Objective or None")?;
-    if let Some(objective) = &objective {
-        objective.0.check_links(n)?;
-    }
-    Ok(objective)
-}
-
-/// The scene argument: None or a `planarik.Scene` (its link radii checked against the arm's).
-fn scene_of<'o>(
-    value: Option<&'o Bound<'_, PyAny>>,
-    n: usize,
-) -> PyResult<Option<PyRef<'o, PyScene>>> {
-    let scene = frozen_of::<PyScene>(value, "scene", "a planarik.Scene or None")?;
-    if let Some(scene) = &scene {
-        scene.0.check_links(n)?;
-    }
-    Ok(scene)
-}
 
 /// A planar arm: its link lengths (at least two, each finite and `> 0`) and joint limits,
 /// validated once.
@@ -93,23 +35,6 @@ impl Arm {
             scene: options.scene,
         }
     }
-}
-
-/// The options as read from Python, and the objective they borrow.
-fn read_options<'o>(
-    unreachable: &Bound<'_, PyAny>,
-    objective: Option<&'o PyRef<'o, PyObjective>>,
-    starts: &Bound<'_, PyAny>,
-    scene: Option<&'o PyRef<'o, PyScene>>,
-    threads_arg: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Options<'o>> {
-    Ok(Options {
-        policy: text(unreachable, Unreachable::parse)?,
-        objective: objective.map(|o| &o.0),
-        starts: count(starts, policy::starts)?,
-        scene: scene.map(|s| &s.0),
-        threads: threads(threads_arg)?,
-    })
 }
 
 #[pymethods]
@@ -181,15 +106,8 @@ impl Arm {
         starts: &Bound<'py, PyAny>,
         scene: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, u8)> {
-        let objective = objective_of(objective, self.chain.n())?;
-        let scene = scene_of(scene, self.chain.n())?;
-        let options = read_options(
-            unreachable,
-            objective.as_ref(),
-            starts,
-            scene.as_ref(),
-            None,
-        )?;
+        let frozen = Frozen::of(objective, scene, self.chain.n())?;
+        let options = frozen.options(unreachable, starts, None)?;
         let how = self.redundancy(&options);
         let (seed, target) = (borrow("seed", &seed)?, borrow("target", &target)?);
         // Microseconds of work unless optimised: the GIL is kept (releasing it would cost
@@ -229,15 +147,8 @@ impl Arm {
         starts: &Bound<'py, PyAny>,
         scene: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Out<'py, f64>, Out<'py, u8>)> {
-        let objective = objective_of(objective, self.chain.n())?;
-        let scene = scene_of(scene, self.chain.n())?;
-        let options = read_options(
-            unreachable,
-            objective.as_ref(),
-            starts,
-            scene.as_ref(),
-            threads,
-        )?;
+        let frozen = Frozen::of(objective, scene, self.chain.n())?;
+        let options = frozen.options(unreachable, starts, threads)?;
         let how = self.redundancy(&options);
         let (seeds, targets) = (borrow("seeds", &seeds)?, borrow("targets", &targets)?);
         let chain = &self.chain;
@@ -409,15 +320,8 @@ impl Arm {
         scene: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Out<'py, f64>, Out<'py, f64>, Out<'py, u8>)> {
         let seeding = text(seeding, Seeding::parse)?;
-        let objective = objective_of(objective, self.chain.n())?;
-        let scene = scene_of(scene, self.chain.n())?;
-        let options = read_options(
-            unreachable,
-            objective.as_ref(),
-            starts,
-            scene.as_ref(),
-            threads,
-        )?;
+        let frozen = Frozen::of(objective, scene, self.chain.n())?;
+        let options = frozen.options(unreachable, starts, threads)?;
         let how = self.redundancy(&options);
         let chain = &self.chain;
         let q = zeros::<f64>(py, &[lead, &[chain.n()]].concat())?;

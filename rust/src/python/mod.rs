@@ -8,6 +8,7 @@ mod arm;
 mod convert;
 mod errors;
 mod objective;
+mod options;
 mod scene;
 
 use crate::dispatch::SimdPath;

@@ -59,15 +59,8 @@ pub(crate) fn segments_meet(a: Pt, b: Pt, c: Pt, d: Pt) -> bool {
 
 /// The distance from `p` to the segment `ab` (a point when `a == b`).
 pub(crate) fn point_segment(p: Pt, a: Pt, b: Pt) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let (px, py) = (p[0] - a[0], p[1] - a[1]);
-    let length2 = dx * dx + dy * dy;
-    let t = if length2 > 0.0 {
-        ((px * dx + py * dy) / length2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    length(px - t * dx, py - t * dy)
+    let [x, y] = offset(p, a, b);
+    length(x, y)
 }
 
 /// `sqrt(x^2 + y^2)`: the plain formula where its squares neither overflow nor lose bits to

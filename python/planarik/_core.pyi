@@ -23,6 +23,7 @@ __all__ = [
     "set_simd_path",
     "simd_path",
     "simd_paths",
+    "transitions",
     "wrap_angles",
 ]
 

@@ -348,9 +348,9 @@ class PlanarArm:
             starts=starts,
             scene=scene,
         )
-        if scene is None:
-            return PlanBatchResult(q, m, status)
-        clear = _core.transitions(self._core, q0, q, scene, threads=threads)
+        clear = None
+        if scene is not None:
+            clear = _core.transitions(self._core, q0, q, scene, threads=threads)
         return PlanBatchResult(q, m, status, clear)
 
     def plan(
@@ -386,9 +386,7 @@ class PlanarArm:
         solved = status != STATUS_UNREACHABLE
         if solved.any():
             points[solved] = self.forward_kinematics(q[solved])
-        if scene is None:
-            return Plan(self.lengths, path.copy(), q, points, m, status, seeding)
-        clear = _core.transitions(self._core, q0, q, scene)
+        clear = None if scene is None else _core.transitions(self._core, q0, q, scene)
         return Plan(self.lengths, path.copy(), q, points, m, status, seeding, scene, clear)
 
     @classmethod

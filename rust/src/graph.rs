@@ -18,7 +18,7 @@
 //! 3. **The path.** The least total joint motion (per transition, `sum_k |d theta_k|` of the
 //!    joint angles the motion turns) through the layered graph, by dynamic programming, as
 //!    ROS-Industrial's Descartes plans Cartesian paths; equal totals go to the candidate with
-//!    the higher manipulability. Edges are certified lazily, cheapest first for each candidate
+//!    the higher objective (with none, the higher manipulability). Edges are certified lazily, cheapest first for each candidate
 //!    and only until one is: the least total over certified edges is the same as certifying
 //!    them all, at a fraction of the cost.
 //!
@@ -35,7 +35,7 @@ use crate::kernel::goal;
 use crate::kernel::Status;
 use crate::lanes::{F, P};
 use crate::limits::wrap;
-use crate::optimize::{extra_start, resolve, track, Redundancy, Workspace};
+use crate::optimize::{extra_start, resolve, tie_score, track, Redundancy, Workspace};
 use crate::parallel::Stop;
 use crate::scene::transition::{certified_between, Certify};
 use std::rc::Rc;
@@ -60,6 +60,8 @@ pub(crate) struct GraphPaths<'a> {
 /// the statuses of their solves.
 struct Layer {
     point: usize,
+    /// The point solved (internal units).
+    target: crate::Vec2,
     poses: Vec<Vec<f64>>,
     totals: Vec<f64>,
     parents: Vec<Option<usize>>,
@@ -254,6 +256,7 @@ impl Planner<'_> {
             totals.clone_from(&best);
             layers.push(Layer {
                 point,
+                target,
                 poses,
                 totals: best,
                 parents,
@@ -324,7 +327,8 @@ impl Planner<'_> {
         }
     }
 
-    /// The candidate of least total; near-equal totals go to the higher manipulability.
+    /// The candidate of least total; near-equal totals go to the higher objective (with none,
+    /// the higher manipulability).
     fn least(&mut self, layer: &Layer) -> usize {
         let low = layer.totals.iter().copied().fold(f64::INFINITY, f64::min);
         let bar = low + TIE * low.abs().max(1.0);
@@ -333,7 +337,8 @@ impl Planner<'_> {
             if *total > bar {
                 continue;
             }
-            let measure = self.work.manipulability(self.chain, &layer.poses[k]);
+            let (chain, how, pose) = (self.chain, &self.how, &layer.poses[k]);
+            let measure = tie_score(chain, how, layer.target, pose, &mut self.work);
             if best.is_none_or(|(_, m)| measure > m) {
                 best = Some((k, measure));
             }

@@ -32,7 +32,7 @@ mod workspace;
 use crate::chain::{Chain, Vec2};
 use crate::kernel::{single_into, Status};
 use crate::limits::{wrap, Limits};
-use crate::objective::{Objective, Scored};
+use crate::objective::{self, Objective, Scored};
 use crate::scene::{contacts::point_gap, Scene};
 use problem::{joint_angles, link_angles, xy, Problem};
 use row::{Rank, Row};
@@ -227,6 +227,37 @@ pub(crate) fn track(
     link_angles(&row.work.current, q);
     q.iter_mut().for_each(|angle| *angle = wrap(*angle));
     true
+}
+
+/// What breaks a tie between equally good poses `q` (link angles) of `target` (internal
+/// units): the objective's score if there is one, else the manipulability (link angles).
+pub(crate) fn tie_score(
+    chain: &Chain,
+    how: &Redundancy<'_>,
+    target: Vec2,
+    q: &[f64],
+    work: &mut Workspace,
+) -> f64 {
+    let Some(objective) = how.objective else {
+        return work.manipulability(chain, q);
+    };
+    let goal = Scored {
+        chain,
+        limits: how.limits,
+        objective,
+        target,
+    };
+    joint_angles(q, &mut work.current);
+    let problem = Problem {
+        chain,
+        limits: how.limits,
+        scene: None,
+        target,
+    };
+    let scratch = &mut work.scratch;
+    problem.place(&work.current, scratch);
+    let (points, lanes, g) = (&scratch.points, &mut scratch.lanes, &mut work.gradient);
+    objective::Goal::evaluate(&goal, &work.current, points, lanes, g)
 }
 
 /// Two links: the sweep's pose (in `work.best`) or its mirror image, the first that keeps the

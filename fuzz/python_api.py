@@ -3,13 +3,15 @@
 Each input picks a function (``solve_batch``, ``plan_batch``, ``manipulability``,
 ``forward_kinematics``, ``PlanarArm`` and its methods, ``to_joint_angles``, ``to_link_angles``),
 its arrays (shapes right or wrong; 20 dtypes; C, Fortran, strided, reversed, broadcast, read-only,
-list, tuple, 0-d, masked, matrix), its options (valid and invalid strings, thread counts) and its
-values (ordinary, NaN, inf, huge, tiny, subnormal, raw bits). The property:
+list, tuple, 0-d, masked, matrix), its options (valid and invalid strings, thread counts; one
+solve or plan in five in a scene of circles scaled to the arm, "graph" among the seedings) and
+its values (ordinary, NaN, inf, huge, tiny, subnormal, raw bits). The property:
 
 - the call raises a :class:`planarik.PlanarikError` subclass, and only if the input is bad (or a
   target is unreachable under ``unreachable="raise"``); or
-- it returns the documented shapes and dtypes, statuses in {0, 1, 2}, solved rows that put the
-  end effector on the target within ``1e-12 x reach``, clamped rows on the nearest workspace
+- it returns the documented shapes and dtypes, statuses in {0, 1, 2} (and 4 in a scene, where
+  ``PlanarArm.solve`` may raise ``CollisionError`` instead, and solved and clamped rows keep
+  clear of it), solved rows that put the end effector on the target within ``1e-12 x reach``, clamped rows on the nearest workspace
   point, NaN rows exactly where the status is 2, manipulability and joint points that match an
   independent NumPy computation, and angle conversions that match NumPy exactly.
 
@@ -367,19 +369,41 @@ def _make_case(src: Source) -> Case:
         if not ok:
             case.why.append("threads")
 
+    def scene():
+        # One case in five plans in a scene about the arm's reach (the obstacles' sizes and
+        # places scale with it); every scene made is valid, its refusals are tested elsewhere.
+        if src.chance(80):
+            return
+        size = big / 1.5
+        circles = [
+            (value(src, size), value(src, size), abs(value(src, 0.2 * size)))
+            for _ in range(src.int(0, 3))
+        ]
+        circles = [c for c in circles if all(map(math.isfinite, c))]
+        radius = src.pick((0.0, 1e-3, 1e-2)) * size
+        clearance = src.pick((0.0, 1e-3)) * size
+        case.options["scene"] = planarik.Scene(
+            circles=np.array(circles).reshape(-1, 3),
+            link_radius=radius,
+            clearance=clearance,
+            self_collision=src.chance(50),
+        )
+
     target = lambda: value(src, big)  # noqa: E731 - reachable or not
     if function == "solve_batch":
         arg("seeds", (b, n) if src.chance(60) else (n,))
         arg("targets", (b, 2), target)
         opt("unreachable", ("nan", "clamp", "raise"))
+        scene()
         thr()
     elif function == "plan_batch":
         m = src.int(0, 6)
         one = src.chance(50)
         arg("q0", (n,) if one or src.chance(50) else (b, n))
         arg("paths", (m, 2) if not one and src.chance(30) else (b, m, 2), target)
-        opt("seeding", ("initial", "previous"))
+        opt("seeding", ("initial", "previous", "graph"))
         opt("unreachable", ("nan", "clamp", "raise"))
+        scene()
         thr()
     elif function in ("manipulability", "forward_kinematics", "PlanarArm.fk"):
         lead = tuple(src.int(0, 3) for _ in range(src.int(0, 2)))
@@ -392,11 +416,13 @@ def _make_case(src: Source) -> Case:
         arg("target", (2,), target)
         arg("seed", (n,))
         opt("unreachable", ("raise", "nan", "clamp"))
+        scene()
     elif function == "PlanarArm.plan":
         arg("q0", (n,))
         arg("path", (src.int(0, 6), 2), target)
-        opt("seeding", ("initial", "previous"))
+        opt("seeding", ("initial", "previous", "graph"))
         opt("unreachable", ("nan", "clamp", "raise"))
+        scene()
     else:  # the angle conversions take no lengths
         lead = tuple(src.int(0, 3) for _ in range(src.int(0, 2)))
         arg("q" if function == "to_joint_angles" else "theta", lead + (n,))
@@ -562,6 +588,8 @@ def _check_error(case: Case, exc: planarik.PlanarikError) -> None:
         if d is None or inner + tol < d < outer - tol:  # clearly inside the workspace
             raise Finding(f"reachable target refused: {exc}\n  {case.describe()}")
         return
+    if isinstance(exc, planarik.CollisionError) and "scene" in case.options:
+        return  # no pose clear of the scene: what PlanarArm.solve raises for status 4
     raise Finding(f"good input refused: {type(exc).__name__}: {exc}\n  {case.describe()}")
 
 
@@ -583,12 +611,24 @@ def _end_effector(lengths: np.ndarray, q: np.ndarray) -> np.ndarray:
     return np.stack([x, y], axis=-1)
 
 
-def _check_rows(lengths, targets, q, status, unreachable):
-    """Rows of solve results: (..., n) angles, (...) status, against (..., 2) targets."""
+def _check_rows(lengths, targets, q, status, unreachable, scene=None):
+    """Rows of solve results: (..., n) angles, (...) status, against (..., 2) targets; with a
+    scene, status 4 too (an exact pose that collides), and the solved and clamped rows clear
+    of it."""
     n = lengths.size
     assert q.dtype == np.float64 and q.shape == targets.shape[:-1] + (n,), (q.dtype, q.shape)
     assert status.dtype == np.uint8 and status.shape == targets.shape[:-1], status.shape
-    assert np.isin(status, (0, 1, 2)).all(), np.unique(status)
+    allowed = (0, 1, 2) if scene is None else (0, 1, 2, 4)
+    assert np.isin(status, allowed).all(), np.unique(status)
+    if scene is not None:
+        clear = (status == 0) | (status == 1)
+        gaps = planarik.clearance(lengths, q[clear], scene).distance - scene.clearance
+        tol = _tol(lengths)
+        assert (gaps >= -tol).all(), f"a status 0/1 pose is {gaps.min():.3g} from the scene"
+    # A colliding pose is exact all the same: checked below as a solved (or, for a target
+    # outside the workspace, clamped) row.
+    four = (status == 4).reshape(-1)
+    status = np.where(status == 4, np.uint8(0), status)
     q, status, targets = q.reshape(-1, n), status.reshape(-1), targets.reshape(-1, 2)
     inner, outer = planarik.PlanarArm(lengths).reach
     tol = _tol(lengths)
@@ -611,12 +651,14 @@ def _check_rows(lengths, targets, q, status, unreachable):
     norm = np.hypot(unit[:, 0], unit[:, 1])
     d = np.where(big == 0, 0.0, big * norm)
     clamped = status[ok] == 1
+    four = four[ok]
     # Within tol of a circle either answer is right (a target up to 1e-12 x reach outside is
     # on the boundary, status 0); the margin of 2 tol absorbs the rounding of inner and d.
     outside = (d < inner - 2 * tol) | (d > outer + 2 * tol)
     inside = (d > inner + 2 * tol) & (d < outer - 2 * tol)
-    assert not (outside & ~clamped).any(), "an unreachable target reported solved"
+    assert not (outside & ~clamped & ~four).any(), "an unreachable target reported solved"
     assert not (inside & clamped).any(), "a reachable target reported clamped"
+    clamped = clamped | (four & ~inside)  # status 4 replaces 1: on the nearest point
     r = np.clip(d, inner, outer)
     with np.errstate(invalid="ignore", divide="ignore"):
         # The nearest workspace point: the target itself, if it is inside.
@@ -648,25 +690,33 @@ def _check_result(case: Case, result: Any) -> None:
     a = {k: v.core for k, v in case.args.items()}
     lengths = case.lengths.core
     unreachable = case.options.get("unreachable", "raise")
+    scene = case.options.get("scene")
     if f == "solve_batch":
         q, status = result
         targets = a["targets"]
-        _check_rows(lengths, targets, q, status, unreachable)
+        _check_rows(lengths, targets, q, status, unreachable, scene)
     elif f == "plan_batch":
         q, m, status = result
         p = a["paths"]
         b = p.shape[0] if p.ndim == 3 else (a["q0"].shape[0] if a["q0"].ndim == 2 else 1)
         paths = np.broadcast_to(p, (b,) + p.shape[-2:])
-        _check_rows(lengths, paths, q, status, unreachable)
+        _check_rows(lengths, paths, q, status, unreachable, scene)
+        clear = result.transition_clear
+        assert (clear is None) == (scene is None), "transition_clear with no scene, or none"
+        if clear is not None:
+            assert clear.dtype == bool and clear.shape == status.shape, clear.shape
+            assert not clear[status == 2].any(), "an unreachable point's motion certified"
         _check_plan_manipulability(lengths, q, m, status)
     elif f == "PlanarArm.solve":
         q, points, status = result
         assert isinstance(status, int), type(status)
-        _check_rows(lengths, a["target"], q, np.array(status, dtype=np.uint8), unreachable)
+        status = np.array(status, dtype=np.uint8)
+        _check_rows(lengths, a["target"], q, status, unreachable, scene)
         _check_points(lengths, q, points)
     elif f == "PlanarArm.plan":
         plan = result
-        _check_rows(lengths, a["path"], plan.link_angles, plan.status, unreachable)
+        _check_rows(lengths, a["path"], plan.link_angles, plan.status, unreachable, scene)
+        assert plan.scene is scene, "the plan does not carry its scene"
         _check_plan_manipulability(lengths, plan.link_angles, plan.manipulability, plan.status)
         _check_points(lengths, plan.link_angles, plan.joint_points)
         assert np.array_equal(plan.path, a["path"]), "the plan's path is not the one given"

@@ -12,8 +12,9 @@ its values (ordinary, NaN, inf, huge, tiny, subnormal, raw bits). The property:
 - it returns the documented shapes and dtypes, statuses in {0, 1, 2} (and 4 in a scene, where
   ``PlanarArm.solve`` may raise ``CollisionError`` instead, and solved and clamped rows keep
   clear of it), solved rows that put the end effector on the target within ``1e-12 x reach``,
-  clamped rows on the nearest workspace point, NaN rows exactly where the status is 2, manipulability and joint points that match an
-  independent NumPy computation, and angle conversions that match NumPy exactly.
+  clamped rows on the nearest workspace point, NaN rows exactly where the status is 2,
+  manipulability and joint points that match an independent NumPy computation, and angle
+  conversions that match NumPy exactly.
 
 Anything else (another exception, a wrong result, a warning) is a finding.
 

@@ -28,13 +28,14 @@ pub struct ClearanceOut<'a> {
 
 /// The nearest obstacle or link pair of one pose, link angles `q` `(n,)`, in `scene` (the
 /// user's units; measured in the chain's, see [`clearance_into`]).
-pub fn nearest_pose(chain: &Chain, q: &[f64], scene: &Scene) -> crate::scene::Nearest {
+pub fn nearest_pose(chain: &Chain, q: &[f64], scene: &Scene) -> Result<crate::scene::Nearest> {
+    scene.check_links(chain.n())?;
     let mut lanes = vec![P::<1>::zero(); chain.n() + 1];
     joint_points_of(chain, q, &mut lanes);
     let points: Vec<[f64; 2]> = lanes.iter().map(|p| [p.x.0[0], p.y.0[0]]).collect();
     let mut found = nearest(&scene.scaled(1.0 / chain.scale()), &points);
     found.distance *= chain.scale();
-    found
+    Ok(found)
 }
 
 /// The nearest obstacle or link pair of each pose of `q` `(..., n)` (link angles) in `scene`.

@@ -70,7 +70,7 @@ pub fn solve_one_until(
     let internal = engine::internal(chain, user_target);
     let clamp = policy == Unreachable::Clamp;
     let mut store = None;
-    let how = &in_chain_units(chain, how, &mut store);
+    let how = &in_chain_units(chain, how, &mut store)?;
     if !how.active() {
         return Ok(crate::kernel::single(chain, seed.data, internal, clamp));
     }
@@ -149,7 +149,7 @@ pub fn solve_batch_into(
         refuse_unreachable(chain, "targets", targets.data, |row| vec![row])?;
     }
     let mut store = None;
-    let how = &in_chain_units(chain, how, &mut store);
+    let how = &in_chain_units(chain, how, &mut store)?;
     let job = Independent {
         chain,
         seeds,
@@ -231,7 +231,7 @@ pub fn plan_batch_into(
     let clamp = policy == Unreachable::Clamp;
     let (q0, paths) = (layout.q0, layout.paths);
     let mut store = None;
-    let how = &in_chain_units(chain, how, &mut store);
+    let how = &in_chain_units(chain, how, &mut store)?;
     match seeding {
         // Every point is independent: parallel over all points of all paths.
         Seeding::Initial => {
@@ -336,16 +336,20 @@ pub fn path_shape(chain: &Chain, q0: ArrayRef<'_>, path: ArrayRef<'_>) -> Result
 /// `how` with its scene (if any) in the chain's internal units, kept in `store`: the optimiser
 /// measures the internal joint points, of order 1, against it (a scene in the user's units
 /// next to an arm 1e180 long would square past the largest double).
+/// Fails unless the scene has one link radius or one per link.
 fn in_chain_units<'s>(
     chain: &Chain,
     how: &Redundancy<'s>,
     store: &'s mut Option<crate::scene::Scene>,
-) -> Redundancy<'s> {
+) -> Result<Redundancy<'s>> {
+    if let Some(scene) = how.scene {
+        scene.check_links(chain.n())?;
+    }
     *store = how.scene.map(|scene| scene.scaled(1.0 / chain.scale()));
-    Redundancy {
+    Ok(Redundancy {
         scene: store.as_ref(),
         ..*how
-    }
+    })
 }
 
 /// Fails unless an output buffer has the `expected` number of entries.

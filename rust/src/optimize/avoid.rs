@@ -78,7 +78,15 @@ impl Avoid {
 
 /// The total shortfall `sum max(0, aim - gap)` of the contacts.
 fn penetration(contacts: &[Contact], aim: f64) -> f64 {
-    contacts.iter().map(|c| (aim - c.gap).max(0.0)).sum()
+    // A NaN gap (an overflow) falls short by everything: never "clear".
+    let short = |gap: f64| {
+        if gap.is_nan() {
+            f64::INFINITY
+        } else {
+            (aim - gap).max(0.0)
+        }
+    };
+    contacts.iter().map(|c| short(c.gap)).sum()
 }
 
 /// Whether every contact keeps its constraint (the others are farther than `near`).

@@ -138,6 +138,12 @@ impl Row<'_, '_> {
             if !problem.within(&work.spare) {
                 continue;
             }
+            // The box around the folded pose: a fold can turn a joint into another copy of
+            // its arc, which the box around the unfolded one would clamp back.
+            let bounds = problem.limits.map(|limits| {
+                work.bounds.around(limits, &work.spare);
+                &work.bounds
+            });
             if avoid::clear(problem, scratch, steps, avoid, bounds, &mut work.spare) {
                 std::mem::swap(&mut work.current, &mut work.spare);
                 cleared = true;
@@ -178,7 +184,8 @@ impl Row<'_, '_> {
                     None,
                     &mut work.current,
                 );
-                if !inside {
+                // Kept only clear as well: the ascent would not leave a colliding pose.
+                if !inside || problem.gap(scratch) < 0.0 {
                     std::mem::swap(&mut work.current, &mut work.spare);
                 }
             }

@@ -350,7 +350,10 @@ impl Arm {
 /// What the least-penetrating pose, link angles `q`, comes nearest, as the error a single
 /// solve raises.
 fn collision(chain: &Chain, scene: &Scene, q: &[f64]) -> Error {
-    let found = api::nearest_pose(chain, q, scene);
+    let found = match api::nearest_pose(chain, q, scene) {
+        Ok(found) => found,
+        Err(error) => return error, // not reached: the scene was checked against the arm
+    };
     Error::Collision {
         link: found.link,
         to_link: found.kind == Some(NearestKind::Link),

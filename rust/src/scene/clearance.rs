@@ -39,7 +39,8 @@ pub fn nearest(scene: &Scene, points: &[Pt]) -> Nearest {
         other: 0,
     };
     let offer = |best: &mut Nearest, distance: f64, kind: NearestKind, link: usize, other| {
-        if distance < best.distance {
+        // A NaN distance (an overflow) is never "clear": it sticks as the nearest.
+        if !best.distance.is_nan() && (distance.is_nan() || distance < best.distance) {
             *best = Nearest {
                 distance,
                 kind: Some(kind),

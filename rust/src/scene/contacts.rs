@@ -14,6 +14,13 @@ use super::distance::{
 };
 use super::Scene;
 
+/// The gap of a segment distance `signed` less `radius`: `(signed - radius) - clearance`,
+/// in the order [`super::nearest`] and the optimiser's check subtract them, so both agree to
+/// the bit.
+fn gap_of(scene: &Scene, signed: f64, radius: f64) -> f64 {
+    (signed - radius) - scene.clearance
+}
+
 /// One constraint: link `link` against an obstacle, or against link `other` (a pair).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Contact {
@@ -97,9 +104,14 @@ fn against_obstacle(scene: &Scene, i: usize, a: Pt, b: Pt) -> (f64, Pt, Pt) {
     let ring = &scene.polygons[i - circles];
     let signed = scene.polygon_distance(i - circles, a, b);
     if signed < 0.0 || contains(ring, a) {
-        // Inside: the deepest point and the way to the boundary nearest it.
+        // Inside: the deepest point and the way to the boundary nearest it (touching: out of
+        // the edge it touches).
         let (at, boundary) = deepest_point(a, b, ring);
-        return (signed, at, unit_or_across(minus(boundary, at), a, b));
+        let away = minus(boundary, at);
+        if away != [0.0, 0.0] {
+            return (signed, at, unit_or_across(away, a, b));
+        }
+        return (signed, at, outward(ring, at));
     }
     // Outside: the nearest pair between the link and an edge (apart, so no edge crosses).
     let mut best = (f64::INFINITY, a, [1.0, 0.0]);
@@ -110,7 +122,33 @@ fn against_obstacle(scene: &Scene, i: usize, a: Pt, b: Pt) -> (f64, Pt, Pt) {
             best = (separation, at, normal);
         }
     }
+    if best.0 == 0.0 {
+        // Touching: no pair gives a direction; out of the polygon across the edge touched.
+        best.2 = outward(ring, best.1);
+    }
     (signed, best.1, best.2)
+}
+
+/// The unit normal pointing out of `ring` across its edge nearest `p` (either orientation:
+/// the ring's signed area says which side is inside).
+fn outward(ring: &[Pt], p: Pt) -> Pt {
+    let area: f64 = edges(ring).map(|(u, v)| u[0] * v[1] - v[0] * u[1]).sum();
+    let (mut nearest, mut edge) = (f64::INFINITY, (ring[0], ring[1 % ring.len()]));
+    for (u, v) in edges(ring) {
+        let d = point_segment(p, u, v);
+        if d < nearest {
+            (nearest, edge) = (d, (u, v));
+        }
+    }
+    let (u, v) = edge;
+    let d = minus(v, u);
+    // Counter-clockwise (positive area): the inside is on the left, so out is to the right.
+    let right = if area > 0.0 {
+        [d[1], -d[0]]
+    } else {
+        [-d[1], d[0]]
+    };
+    unit_or_across(right, u, v)
 }
 
 /// Every constraint of the pose with joint points `points` (`n + 1`, base first) whose gap is
@@ -122,7 +160,7 @@ pub(crate) fn contacts(scene: &Scene, points: &[Pt], within: f64, out: &mut Vec<
     let obstacles = scene.circles.len() + scene.polygons.len();
     for k in 0..n {
         let (a, b) = (points[k], points[k + 1]);
-        let required = scene.radius(k) + scene.clearance;
+        let radius = scene.radius(k);
         for i in 0..obstacles {
             // The cheap distance first: only near contacts need their witnesses.
             let signed = if i < scene.circles.len() {
@@ -130,17 +168,17 @@ pub(crate) fn contacts(scene: &Scene, points: &[Pt], within: f64, out: &mut Vec<
                 segment_circle(a, b, [c[0], c[1]], c[2])
             } else {
                 let p = i - scene.circles.len();
-                if beyond_ball(a, b, scene.balls[p]) - required >= within {
+                if beyond_ball(a, b, scene.balls[p]) - radius - scene.clearance >= within {
                     continue; // far: its gap is at least `within`
                 }
                 scene.polygon_distance(p, a, b)
             };
-            if signed - required >= within {
+            if gap_of(scene, signed, radius) >= within {
                 continue;
             }
             let (signed, at, normal) = against_obstacle(scene, i, a, b);
             out.push(Contact {
-                gap: signed - required,
+                gap: gap_of(scene, signed, radius),
                 link: k,
                 at,
                 normal,
@@ -153,15 +191,14 @@ pub(crate) fn contacts(scene: &Scene, points: &[Pt], within: f64, out: &mut Vec<
     }
     for i in 0..n {
         for j in i + 2..n {
-            let required = scene.radius(i) + scene.radius(j) + scene.clearance;
             let (a, b, c, d) = (points[i], points[i + 1], points[j], points[j + 1]);
-            let signed = segment_segment(a, b, c, d);
-            if signed - required >= within {
+            let signed = segment_segment(a, b, c, d) - scene.radius(i);
+            if gap_of(scene, signed, scene.radius(j)) >= within {
                 continue;
             }
-            let (at, there, normal) = witnesses(a, b, c, d, signed);
+            let (at, there, normal) = witnesses(a, b, c, d, signed + scene.radius(i));
             out.push(Contact {
-                gap: signed - required,
+                gap: gap_of(scene, signed, scene.radius(j)),
                 link: i,
                 at,
                 normal,
@@ -202,20 +239,23 @@ pub(crate) fn gaps(scene: &Scene, points: &[Pt], out: &mut Vec<f64>) {
     let n = points.len() - 1;
     for k in 0..n {
         let (a, b) = (points[k], points[k + 1]);
-        let required = scene.radius(k) + scene.clearance;
+        let radius = scene.radius(k);
         for c in &scene.circles {
-            out.push(segment_circle(a, b, [c[0], c[1]], c[2]) - required);
+            out.push(gap_of(
+                scene,
+                segment_circle(a, b, [c[0], c[1]], c[2]),
+                radius,
+            ));
         }
         for p in 0..scene.polygons.len() {
-            out.push(scene.polygon_distance(p, a, b) - required);
+            out.push(gap_of(scene, scene.polygon_distance(p, a, b), radius));
         }
     }
     if scene.self_collision {
         for i in 0..n {
             for j in i + 2..n {
-                let required = scene.radius(i) + scene.radius(j) + scene.clearance;
                 let signed = segment_segment(points[i], points[i + 1], points[j], points[j + 1]);
-                out.push(signed - required);
+                out.push(gap_of(scene, signed - scene.radius(i), scene.radius(j)));
             }
         }
     }

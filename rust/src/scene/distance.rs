@@ -79,12 +79,7 @@ pub(crate) fn length(x: f64, y: f64) -> f64 {
 /// The point of segment `ab` nearest `p`.
 pub(crate) fn nearest_on(p: Pt, a: Pt, b: Pt) -> Pt {
     let d = [b[0] - a[0], b[1] - a[1]];
-    let length2 = d[0] * d[0] + d[1] * d[1];
-    let t = if length2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / length2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let t = along(p[0] - a[0], p[1] - a[1], d[0], d[1]);
     [a[0] + t * d[0], a[1] + t * d[1]]
 }
 
@@ -139,13 +134,27 @@ fn apart(a: Pt, b: Pt, c: Pt, d: Pt) -> f64 {
 fn offset(p: Pt, a: Pt, b: Pt) -> Pt {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let (px, py) = (p[0] - a[0], p[1] - a[1]);
-    let length2 = dx * dx + dy * dy;
-    let t = if length2 > 0.0 {
+    let t = along(px, py, dx, dy);
+    [px - t * dx, py - t * dy]
+}
+
+/// The parameter in `[0, 1]` of the point of the segment from 0 to `(dx, dy)` nearest
+/// `(px, py)`: an edge longer than 1e154 has a square past the largest double, so then both
+/// are scaled by 2^-600 first (exact; `t` is a ratio of squares).
+#[inline]
+fn along(px: f64, py: f64, dx: f64, dy: f64) -> f64 {
+    let mut length2 = dx * dx + dy * dy;
+    let (mut px, mut py, mut dx, mut dy) = (px, py, dx, dy);
+    if !length2.is_finite() {
+        let s = 2f64.powi(-600);
+        (px, py, dx, dy) = (px * s, py * s, dx * s, dy * s);
+        length2 = dx * dx + dy * dy;
+    }
+    if length2 > 0.0 {
         ((px * dx + py * dy) / length2).clamp(0.0, 1.0)
     } else {
         0.0
-    };
-    [px - t * dx, py - t * dy]
+    }
 }
 
 /// The signed distance from segment `ab` to the circle of centre `c` and radius `r`.
@@ -203,5 +212,8 @@ pub(crate) fn outside_polygon(a: Pt, b: Pt, ring: &[Pt]) -> f64 {
 #[inline]
 pub(crate) fn beyond_ball(a: Pt, b: Pt, (centre, radius): (Pt, f64)) -> f64 {
     let d = point_segment(centre, a, b) - radius;
-    d - 1e-12 * (d.abs() + radius + centre[0].abs() + centre[1].abs())
+    let size = [a, b, centre]
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+    d - 1e-12 * (d.abs() + radius + size)
 }

@@ -123,3 +123,66 @@ fn a_folded_arm_whose_links_1_and_3_cross() {
     let apart = Scene::new(vec![], vec![], vec![0.0], 0.0, false).unwrap();
     assert_eq!(nearest(&apart, &points).kind, None);
 }
+
+#[test]
+fn an_edge_longer_than_1e154_is_measured_to_its_nearest_point() {
+    // A floor whose top edge y = -0.5 runs from x = -1e155 to 1e155 (its square overflows):
+    // the link from (0, 0) to (1, 0), radius 1, overlaps it by 0.5.
+    let floor = vec![
+        [-1e155, -10.0],
+        [1e155, -10.0],
+        [1e155, -0.5],
+        [-1e155, -0.5],
+    ];
+    let scene = Scene::new(vec![], vec![floor], vec![1.0], 0.0, false).unwrap();
+    let found = nearest(&scene, &[[0.0, 0.0], [1.0, 0.0]]);
+    assert_eq!(found.distance, -0.5);
+}
+
+#[test]
+fn a_link_touching_a_polygon_is_pushed_out_of_it() {
+    // The counter-clockwise square [0, 2]^2 and the clockwise one; link 0 runs up to (1, 0),
+    // touching the bottom edge from below: the way out is down, (0, -1).
+    let ccw = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
+    let cw: Vec<Pt> = ccw.iter().rev().copied().collect();
+    for ring in [ccw, cw] {
+        let scene = Scene::new(vec![], vec![ring], vec![0.1], 0.0, false).unwrap();
+        let mut out = Vec::new();
+        contacts::contacts(&scene, &[[1.0, -1.0], [1.0, 0.0]], 1.0, &mut out);
+        assert_eq!(out.len(), 1);
+        assert_eq!(out[0].gap, -0.1);
+        assert_eq!(out[0].normal, [0.0, -1.0]);
+    }
+}
+
+#[test]
+fn the_optimiser_gaps_and_the_nearest_distance_agree_to_the_bit() {
+    // Found in review: radius and clearance subtracted in different orders differed by an ulp.
+    let scene = Scene::new(
+        vec![[0.0, 0.144036123897262, 0.0]],
+        vec![],
+        vec![0.0990870174183882],
+        0.04494910647887382,
+        false,
+    )
+    .unwrap();
+    let points = [[-1.0, 0.0], [1.0, 0.0]];
+    let mut gaps = Vec::new();
+    contacts::gaps(&scene, &points, &mut gaps);
+    assert_eq!(gaps[0], nearest(&scene, &points).distance - scene.clearance);
+}
+
+#[test]
+fn a_scene_with_the_wrong_number_of_radii_is_refused_not_a_panic() {
+    use crate::{solve_one, ArrayRef, Chain, Redundancy, Unreachable};
+    let chain = Chain::new(&[1.0, 1.0, 1.0]).unwrap();
+    let scene = Scene::new(vec![], vec![], vec![0.1, 0.1], 0.0, true).unwrap();
+    let how = Redundancy {
+        scene: Some(&scene),
+        ..Redundancy::NONE
+    };
+    let (seed, target) = ([0.0, 0.0, 0.0], [1.0, 1.0]);
+    let (seed, target) = (ArrayRef::new(&seed, &[3]), ArrayRef::new(&target, &[2]));
+    let error = solve_one(&chain, seed, target, Unreachable::Nan, &how).unwrap_err();
+    assert_eq!(error.arg(), Some("scene.link_radius".into()));
+}

@@ -9,6 +9,8 @@ obstacles near it and across the plain sweep's answer (so that answer will not d
 
 from __future__ import annotations
 
+import math
+
 import mpmath
 import numpy as np
 import pytest
@@ -411,3 +413,17 @@ def test_a_scene_scales_with_its_arm_exactly(exponent):
     d_unit = planarik.clearance(np.ones(6), unit.link_angles, scene).distance
     d_big = planarik.clearance(np.ones(6) * factor, unit.link_angles, big).distance
     assert np.array_equal(d_unit * factor, d_big)
+
+
+def test_an_obstacle_1e307_away_is_measured_and_kept_clear_of():
+    # Found by the Python API fuzzer: a circle 1e307 away overflowed the dot product of the
+    # distance, which came out NaN, and NaN was taken for clear. Its true distance is about
+    # |c| - r = 2.6e307 (the nearest point of the arm is within its reach of the base).
+    lengths = np.array([185.35316234] * 4 + [334.96543916])
+    c, r = (6.274302227050548e307, 6.274301529519454e307), 6.274301529519454e307
+    scene = Scene(circles=[[*c, r]], link_radius=10.76, clearance=1.07, self_collision=False)
+    arm = planarik.PlanarArm(lengths)
+    solved = arm.solve([-359.7, -359.7], np.array([-2.0, -2, -2, 0, 0]), scene=scene)
+    distance = float(planarik.clearance(lengths, solved.link_angles, scene).distance)
+    far = math.hypot(*c) - r
+    assert far - lengths.sum() - 11 <= distance <= far

@@ -152,8 +152,8 @@ pub(crate) fn resolve(
     }
     if !best.within {
         Status::OutsideLimits
-    } else if hopeless || best.gap < 0.0 {
-        Status::Collision
+    } else if hopeless || best.gap.is_nan() || best.gap < 0.0 {
+        Status::Collision // NaN too: a gap that could not be measured is not clear
     } else {
         status
     }

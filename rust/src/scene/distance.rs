@@ -139,21 +139,31 @@ fn offset(p: Pt, a: Pt, b: Pt) -> Pt {
 }
 
 /// The parameter in `[0, 1]` of the point of the segment from 0 to `(dx, dy)` nearest
-/// `(px, py)`: an edge longer than 1e154 has a square past the largest double, so then both
-/// are scaled by 2^-600 first (exact; `t` is a ratio of squares).
+/// `(px, py)`. Where the square of the edge or the dot product passes the largest double (an
+/// edge longer than 1e154, a point 1e307 away), along the unit direction instead: the dot
+/// product with it is at most `|p|`.
 #[inline]
 fn along(px: f64, py: f64, dx: f64, dy: f64) -> f64 {
-    let mut length2 = dx * dx + dy * dy;
-    let (mut px, mut py, mut dx, mut dy) = (px, py, dx, dy);
-    if !length2.is_finite() {
-        let s = 2f64.powi(-600);
-        (px, py, dx, dy) = (px * s, py * s, dx * s, dy * s);
-        length2 = dx * dx + dy * dy;
+    let (length2, dot) = (dx * dx + dy * dy, px * dx + py * dy);
+    if length2.is_finite() && dot.is_finite() {
+        return if length2 > 0.0 {
+            (dot / length2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
     }
-    if length2 > 0.0 {
-        ((px * dx + py * dy) / length2).clamp(0.0, 1.0)
-    } else {
+    let s = 2f64.powi(-600); // exact; keeps the direction's length finite
+    let (sx, sy) = (dx * s, dy * s);
+    let length = sx.hypot(sy);
+    if length.is_nan() || length <= 0.0 {
+        return 0.0;
+    }
+    let projection = px * (sx / length) + py * (sy / length); // |p| at most, or +-inf
+    let t = projection / length / 2f64.powi(600);
+    if t.is_nan() {
         0.0
+    } else {
+        t.clamp(0.0, 1.0)
     }
 }
 

@@ -186,3 +186,17 @@ fn a_scene_with_the_wrong_number_of_radii_is_refused_not_a_panic() {
     let error = solve_one(&chain, seed, target, Unreachable::Nan, &how).unwrap_err();
     assert_eq!(error.arg(), Some("scene.link_radius".into()));
 }
+
+#[test]
+fn a_circle_1e307_away_is_measured_not_nan() {
+    // Found by the Python API fuzzer: the dot product of a point 1e307 away with a link of
+    // length 335 overflowed, the distance came out NaN.
+    let (c, r) = (
+        [6.274302227050548e307, 6.274301529519454e307],
+        6.274301529519454e307,
+    );
+    let d = segment_circle([0.0, 0.0], [-200.0, -260.0], c, r);
+    assert!(d.is_finite() && d > 0.0, "{d}");
+    let expected = c[0].hypot(c[1]) - r; // the nearest point of the link is its start
+    assert!((d - expected).abs() <= 1e-12 * expected);
+}

@@ -27,8 +27,7 @@ calls run on one thread, interleaved, best of a few rounds. Each row prints its 
 at hand, the targets are the project's (planted scenes: >= 90% collision-free with one start,
 >= 99% with 8; cost <= 100x the plain solve; >= 100x faster than SLSQP at its success or better;
 planted paths: >= 95% all clear and certified with "graph", at <= 20x the optimised plan's cost
-per point; the 12-link circle: 0 crossing poses), set in :data:`GOALS` alone. The parts that need
-``scene=`` say so when this build of planarik has none, and the script then exits with 2.
+per point; the 12-link circle: 0 crossing poses), set in :data:`GOALS` alone.
 """
 
 from __future__ import annotations
@@ -55,11 +54,6 @@ import planarik  # noqa: E402
 from planarik import paths  # noqa: E402
 from planarik.compare import repeat_loop  # noqa: E402
 
-SCENE_READY = hasattr(planarik, "STATUS_COLLISION")
-NOT_BUILT = (
-    "scene= is not in this build of planarik (no planarik.STATUS_COLLISION): skipped; "
-    "rebuild the core once the scene branch is merged"
-)
 #: No obstacles, only the links kept from each other.
 SELF = planarik.Scene(self_collision=True)
 #: Every row's goal: ``{name: (shown, test of the measured value)}``, in one place.
@@ -156,9 +150,8 @@ def judged(cases, results):
 def table_scenes(n, cases, rounds, goals):
     print(f"\n1. planted scenes, n={n}: {len(cases)} scenes, seeds zeros, one target per call")
     contenders = {"plain": solve_calls(cases, with_scene=False)}
-    if SCENE_READY:
-        for k in (1, 8):
-            contenders[f"starts={k}"] = solve_calls(cases, with_scene=True, starts=k)
+    for k in (1, 8):
+        contenders[f"starts={k}"] = solve_calls(cases, with_scene=True, starts=k)
     best = timed(contenders, rounds)
     plain_s, plain = best["plain"]
     collides = [
@@ -166,9 +159,6 @@ def table_scenes(n, cases, rounds, goals):
         for c, r in zip(cases, plain)
     ]
     print(f"  the plain sweep's answer collides on {share(collides)} (planted so)")
-    if not SCENE_READY:
-        print("  " + NOT_BUILT)
-        return
     per_plain = plain_s / len(cases) * 1e6
     for k in (1, 8):
         seconds, results = best[f"starts={k}"]
@@ -220,9 +210,6 @@ def table_slsqp(n, cases, rounds, goals):
         + "; ".join(f"{count} x {status} {message!r}" for (status, message), count in exits)
     )
     check(goals, f"n={n}: SLSQP solved", f"{slsqp_share:.1%}, {slsqp_s * 1e3:.1f} ms per target")
-    if not SCENE_READY:
-        print("  " + NOT_BUILT)
-        return
     calls = solve_calls(cases, with_scene=True, starts=8)
     seconds, results = timed({"starts=8": calls}, rounds)["starts=8"]
     solved, _ = judged(cases, results)
@@ -264,15 +251,6 @@ def plan_calls(cases, seeding, with_scene=False, objective=None):
     return [lambda c=c: call(c) for c in cases]
 
 
-def graph_refused():
-    """None if this build plans with ``seeding="graph"``, else its error message."""
-    try:
-        planarik.plan_batch([1.0, 1.0], [0.0, 0.0], [[1.0, 1.0]], seeding="graph", scene=SELF)
-    except (planarik.PlanarikError, ValueError, TypeError) as err:
-        return str(err)
-    return None
-
-
 def refuted(lengths, q0, q, certified, scene):
     """How many certified transitions have a sampled pose closer than ``scene.clearance``: the
     straight motion in link angles into each point, from the previous one (``q0`` for the
@@ -289,18 +267,11 @@ def table_paths(n, cases, rounds, goals):
     points = len(cases[0][2])
     print(f"\n3. planted paths, n={n}: {len(cases)} paths of {points} points, from the first pose")
     contenders = {"objective": plan_calls(cases, seeding="previous", objective=OBJECTIVE)}
-    seedings = ("graph", "previous") if SCENE_READY else ()
-    if SCENE_READY and (why := graph_refused()) is not None:
-        print(f"  seeding='graph' is refused by this build ({why}): only 'previous' runs")
-        seedings = ("previous",)
+    seedings = ("graph", "previous")
     for seeding in seedings:
         contenders[seeding] = plan_calls(cases, seeding=seeding, with_scene=True)
     best = timed(contenders, rounds)
     per_objective = best["objective"][0] / (len(cases) * points) * 1e6
-    if not SCENE_READY:
-        print(f"  the plan with {OBJECTIVE!r}, no scene: {per_objective:.2f} us per point")
-        print("  " + NOT_BUILT)
-        return
     for seeding in seedings:
         seconds, plans = best[seeding]
         whole, wrong = [], 0
@@ -343,9 +314,6 @@ def table_self_collision(goals):
     plain = planarik.plan_batch(lengths, q0, looped, seeding="previous", threads=1).link_angles[0]
     crossing = int(np.count_nonzero(planarik.clearance(lengths, plain, SELF).distance < 0))
     print(f"  without scene=: {crossing} of {len(looped)} poses cross themselves")
-    if not SCENE_READY:
-        print("  " + NOT_BUILT)
-        return
     plan = planarik.plan_batch(lengths, q0, looped, seeding="previous", scene=SELF, threads=1)
     q = plan.link_angles[0]
     crossing = int(np.count_nonzero(planarik.clearance(lengths, q, SELF).distance < 0))
@@ -387,9 +355,6 @@ def main(argv=None) -> int:
         f"\n{passed} PASS, {len(goals) - passed} MISS"
         + (" (--quick: small sizes, the shares are coarse)" if args.quick else "")
     )
-    if not SCENE_READY:
-        print(NOT_BUILT)
-        return 2
     return 0
 
 

@@ -1,9 +1,8 @@
 """Obstacles (issue 16): ``solve_batch(..., scene=)`` on planted scenes, n = 8, against the
 plain solve on the same targets (``scene_report.py`` prints the goals).
 
-One call per scene (each has its own target), seeds zeros, one thread. The benchmarks with
-``scene=`` skip while this build of planarik has none (no ``planarik.STATUS_COLLISION``).
-Without ``PLANARIK_BENCH_FULL`` the sizes are small.
+One call per scene (each has its own target), seeds zeros, one thread. Without
+``PLANARIK_BENCH_FULL`` the sizes are small.
 """
 
 from __future__ import annotations
@@ -25,14 +24,8 @@ def _cases():
     return scene_cases(N, SCENES, seed=1608)
 
 
-def _needs_scene(pk):
-    if not hasattr(pk, "STATUS_COLLISION"):
-        pytest.skip("scene= not built yet (no planarik.STATUS_COLLISION)")
-
-
 @pytest.mark.parametrize("starts", [1, 8])
 def test_solve_scene(benchmark, pk, starts):
-    _needs_scene(pk)
     cases = _cases()
     zeros = np.zeros(N)
 

@@ -15,11 +15,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
-
-pytest.importorskip("planarik", reason="planarik (Rust core) is not built")
-
 import planted  # noqa: E402
+import pytest
 import scene_distances as sd  # noqa: E402
 
 import planarik  # noqa: E402

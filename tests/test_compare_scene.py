@@ -91,7 +91,7 @@ def geojson(tmp_path):
 
 
 def test_the_scene_classmethods_read_shapely_and_geojson(geojson):
-    shapely = pytest.importorskip("shapely")
+    shapely = pytest.importorskip("shapely", reason="shapely (the shapely extra) is not installed")
     read = planarik.Scene.from_geojson(geojson, link_radius=0.1, clearance=0.05)
     assert read == SCENE
     box = shapely.Polygon([(-7.0, 3.0), (-5.0, 3.0), (-5.0, 5.0), (-7.0, 5.0)])
@@ -102,7 +102,7 @@ def test_the_scene_classmethods_read_shapely_and_geojson(geojson):
 
 
 def test_plan_with_a_scene_prints_the_collision_rows(geojson, capsys):
-    pytest.importorskip("shapely")
+    pytest.importorskip("shapely", reason="shapely (the shapely extra) is not installed")
     argv = [*LINE, "--scene", str(geojson), "--link-radius", "0.1", "--clearance", "0.05"]
     assert main(argv) == 0
     columns, rows = table(capsys.readouterr().out)
@@ -117,7 +117,7 @@ def test_plan_with_a_scene_prints_the_collision_rows(geojson, capsys):
 
 
 def test_plan_seeding_graph_alone(geojson, capsys):
-    pytest.importorskip("shapely")
+    pytest.importorskip("shapely", reason="shapely (the shapely extra) is not installed")
     assert main([*LINE, "--scene", str(geojson), "--seeding", "graph"]) == 0
     columns, _ = table(capsys.readouterr().out)
     assert columns == ["graph"]
@@ -138,7 +138,7 @@ def test_scene_flags_that_need_a_scene_are_refused(extra, message, capsys):
 
 
 def test_a_bad_scene_file_is_refused_naming_the_flag(tmp_path, capsys):
-    pytest.importorskip("shapely")
+    pytest.importorskip("shapely", reason="shapely (the shapely extra) is not installed")
     bad = tmp_path / "bad.geojson"
     bad.write_text(
         '{"type": "FeatureCollection", "features": [{"type": "Feature", '

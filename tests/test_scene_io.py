@@ -16,7 +16,7 @@ import pytest
 import planarik
 from planarik.scene_io import from_geojson, from_shapely
 
-shapely = pytest.importorskip("shapely")
+shapely = pytest.importorskip("shapely", reason="shapely (the shapely extra) is not installed")
 from shapely.geometry import (  # noqa: E402
     GeometryCollection,
     LineString,

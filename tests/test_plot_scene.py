@@ -293,8 +293,6 @@ def test_a_scene_that_is_not_a_scene_is_refused(arm, line_plan, circle_compariso
 
 
 def test_a_plan_planned_with_a_scene_is_drawn_with_it_by_default(arm):
-    if not hasattr(planarik, "STATUS_COLLISION"):
-        pytest.skip("scene= not built yet")
     scene = Scene(circles=[(-6.0, 3.0, 1.0)], link_radius=0.1)
     plan = arm.plan(Q0, paths.slope_line(arm.end_effector(Q0), -1.0, 3.0), scene=scene)
     assert plan.scene == scene
